@@ -1,0 +1,113 @@
+"""Controller and synthesis timing: ``python benchmarks/bench_controller.py``.
+
+Prints microseconds per outer step (kinematic LPV), per inner step (dynamic LPV + RK4
+plant) and per full cascade step, measured on the paper-like circuit, and the time of both
+LMI syntheses. Each timing is the best of ``--repeats`` runs (the machine is shared).
+Targets: inner <= 20 us, outer <= 10 us, both syntheses <= 2 s together.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from machine import describe  # noqa: E402
+
+from sumo_lpv.control.cascade import LPVCascade  # noqa: E402
+from sumo_lpv.planning.slip import SteadySlip  # noqa: E402
+from sumo_lpv.planning.speed_profile import SpeedLimits  # noqa: E402
+from sumo_lpv.planning.synthetic import paper_circuit  # noqa: E402
+from sumo_lpv.planning.trajectory import Trajectory  # noqa: E402
+from sumo_lpv.vehicle import BicyclePlant  # noqa: E402
+
+
+def record_run(controller, trajectory, params):
+    """States and references seen in one closed-loop run, replayed by the timings."""
+    ref0 = trajectory.reference(0.0)
+    plant = BicyclePlant(params, plant_state(ref0))
+    controller.reset(plant.state)
+    dt = controller.sample_time_s
+    seen = []
+    for k in range(round(trajectory.duration / dt)):
+        ref = trajectory.reference(k * dt)
+        seen.append((plant.state, ref, controller.v_cmd, controller.omega_cmd))
+        plant.step(*controller.step(plant.state, ref), dt)
+    return seen
+
+
+def plant_state(ref):
+    from sumo_lpv.vehicle import VehicleState
+
+    return VehicleState(ref.x, ref.y, ref.yaw, ref.speed, 0.0, ref.yaw_rate)
+
+
+def best_of(repeats: int, fn) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    print(f"machine: {describe()}")
+
+    controller = LPVCascade()
+    params = controller.params
+    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(params))
+    seen = record_run(controller, trajectory, params)
+    n = len(seen)
+    outer_inputs = seen[::controller.outer_every]
+    dt = controller.sample_time_s
+
+    def outer():
+        for state, ref, _, _ in outer_inputs:
+            controller.kinematic.feedback(state, ref)
+
+    def inner():
+        plant = BicyclePlant(params)
+        for state, ref, v_cmd, omega_cmd in seen:
+            plant.state = state
+            plant.step(*controller.dynamic.step(state, v_cmd, omega_cmd, ref.accel), dt)
+
+    def cascade():
+        plant = BicyclePlant(params, seen[0][0])
+        controller.reset(plant.state)
+        for _, ref, _, _ in seen:
+            plant.step(*controller.step(plant.state, ref), dt)
+
+    t_outer = best_of(args.repeats, outer) / len(outer_inputs) * 1e6
+    t_inner = best_of(args.repeats, inner) / n * 1e6
+    t_cascade = best_of(args.repeats, cascade) / n * 1e6
+    print(f"closed loop: {n} inner steps ({trajectory.duration:.1f} s simulated)")
+    print(f"outer step (kinematic LPV):            {t_outer:7.2f} us   target 10 us  "
+          f"ratio {t_outer / 10:.2f}")
+    print(f"inner step (dynamic LPV + RK4 plant):  {t_inner:7.2f} us   target 20 us  "
+          f"ratio {t_inner / 20:.2f}")
+    print(f"cascade step incl. plant (per 0.01 s): {t_cascade:7.2f} us   "
+          f"real-time factor {dt / (t_cascade * 1e-6):.0f}x")
+
+    start = time.perf_counter()
+    from sumo_lpv.lpv.design import synthesize_design
+
+    first = synthesize_design()
+    cold = time.perf_counter() - start
+    warm = best_of(args.repeats, synthesize_design)
+    solve = first.kinematic.solve_time_s + first.dynamic.solve_time_s
+    print(f"synthesis, both loops incl. verification: cold {cold:.2f} s "
+          f"(imports cvxpy), warm best {warm:.2f} s")
+    print(f"  solver time: kinematic {first.kinematic.solve_time_s:.3f} s, dynamic "
+          f"{first.dynamic.solve_time_s:.3f} s, together {solve:.3f} s   target 2 s  "
+          f"ratio {solve / 2:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,156 @@
+"""Command line: ``sumo-lpv synthesize`` and ``sumo-lpv circuit``.
+
+Errors in the user's input end the program with one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+class UsageError(Exception):
+    """Bad input from the user: reported as one line, exit code 2."""
+
+
+def _format_gain(K: np.ndarray) -> str:
+    return "\n".join("      [" + "  ".join(f"{v:11.4f}" for v in row) + "]" for row in K)
+
+
+def _print_design(design, objective_note: str) -> None:
+    from sumo_lpv.lpv.paper_gains import (
+        DYNAMIC_TABLE,
+        KINEMATIC_TABLE,
+        relative_distance,
+        vertex_gains,
+    )
+
+    settings = design.settings
+    for name, loop, table in (
+        ("kinematic", design.kinematic, KINEMATIC_TABLE),
+        ("dynamic", design.dynamic, DYNAMIC_TABLE),
+    ):
+        poly = loop.polytope
+        print(f"{name} loop: scheduling {', '.join(poly.names)}  bounds {poly.bounds}")
+        print(f"  solver {loop.solver} ({loop.status}), objective {loop.objective}, "
+              f"{loop.solve_time_s:.3f} s")
+        for vertex, K in zip(poly.vertices(), loop.gains, strict=True):
+            print(f"  vertex {np.round(vertex, 4).tolist()}:")
+            print(_format_gain(K))
+        paper = vertex_gains(table, poly)
+        print(f"  relative distance to the paper's table: "
+              f"{relative_distance(loop.gains, paper):.3f}")
+        report = design.verification[name]
+        verdict = "PASS" if report.passed else "FAIL"
+        print(f"  verification ({report.points} grid points): {verdict}")
+        print(f"    slowest pole Re {report.slowest_pole_real:.4f} at {report.slowest_at} "
+              f"(required <= {-report.min_decay})")
+        bound = f"(required >= {-report.max_decay})" if report.max_decay is not None else ""
+        print(f"    fastest pole Re {report.fastest_pole_real:.4f} at {report.fastest_at} {bound}")
+        print(f"    Lyapunov certificate margin {report.certificate_margin:.3g} "
+              f"at {report.certificate_at} (required <= 0)")
+        print(f"    discrete loop at {report.sample_time_s} s: spectral radius "
+              f"{report.spectral_radius:.4f} at {report.spectral_radius_at} (required < 1)")
+        for failure in report.failures:
+            print(f"    failure: {failure}")
+    print(objective_note)
+    print(f"design key {settings.key()}")
+
+
+def cmd_synthesize(args: argparse.Namespace) -> int:
+    from sumo_lpv.lpv.design import DesignSettings, synthesize_design
+    from sumo_lpv.lpv.synthesis import SynthesisError
+
+    base = DesignSettings()
+    settings = dataclasses.replace(
+        base, kinematic=dataclasses.replace(base.kinematic, objective=args.objective)
+    )
+    try:
+        design = synthesize_design(settings)
+    except SynthesisError as exc:
+        print(f"sumo-lpv synthesize: {exc}", file=sys.stderr)
+        return 1
+    if args.save:
+        design.save(Path(args.save))
+    if args.json:
+        data = design.to_dict()
+        keep = ("scheduling", "bounds", "vertices", "gains", "sample_time_s", "sigma_offset",
+                "filter_gain", "state")
+        print(json.dumps({
+            "kinematic": {k: v for k, v in data["kinematic"].items() if k in keep},
+            "dynamic": {k: v for k, v in data["dynamic"].items() if k in keep},
+            "verification": data["verification"],
+        }))
+    else:
+        _print_design(design, f"kinematic objective: {args.objective}; dynamic objective: "
+                              f"{settings.dynamic.objective} (gains in physical units, u = K x)")
+    return 0 if design.passed else 1
+
+
+def cmd_circuit(args: argparse.Namespace) -> int:
+    from sumo_lpv.closed_loop import simulate, tracking_metrics, write_log_csv
+    from sumo_lpv.control.cascade import LPVCascade
+    from sumo_lpv.planning.slip import SteadySlip
+    from sumo_lpv.planning.speed_profile import SpeedLimits
+    from sumo_lpv.planning.synthetic import paper_circuit
+    from sumo_lpv.planning.trajectory import Trajectory
+
+    controller = LPVCascade()
+    params = controller.params
+    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(params))
+    log = simulate(controller, trajectory, params)
+    metrics = tracking_metrics(log, controller.saturation_count,
+                               controller.scheduling_clamped_count)
+    if args.csv:
+        write_log_csv(log, Path(args.csv))
+    if args.json:
+        print(json.dumps(dataclasses.asdict(metrics)))
+    else:
+        print(f"paper circuit, {trajectory.path.length:.0f} m in {trajectory.duration:.1f} s "
+              f"(no traffic, LPV cascade on the nonlinear plant)")
+        print(f"  RMSE speed {metrics.rmse_speed_mps:.4f} m/s (paper 0.045), yaw rate "
+              f"{metrics.rmse_yaw_rate_radps:.4f} rad/s (paper 0.0077), lateral "
+              f"{metrics.rmse_lat_m:.4f} m (paper 0.0177 / 0.05)")
+        print(f"  max |error| speed {metrics.max_abs_speed_err_mps:.3f} m/s, yaw rate "
+              f"{metrics.max_abs_yaw_rate_err_radps:.3f} rad/s, lateral "
+              f"{metrics.max_abs_lat_m:.3f} m, longitudinal {metrics.max_abs_long_m:.3f} m")
+        print(f"  saturated steps {metrics.saturated_steps}, scheduling clamped "
+              f"{metrics.scheduling_clamped_steps} of {metrics.steps}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sumo-lpv", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    syn = sub.add_parser("synthesize", help="solve the LMI problems, verify, print the gains")
+    syn.add_argument("--objective", choices=("h2", "center"), default="h2",
+                     help="objective of the kinematic design (the dynamic one is h2)")
+    syn.add_argument("--json", action="store_true", help="print one JSON object")
+    syn.add_argument("--save", metavar="PATH", help="also write the full design file")
+    syn.set_defaults(func=cmd_synthesize)
+    circ = sub.add_parser("circuit", help="track the paper-like circuit without SUMO")
+    circ.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    circ.add_argument("--csv", metavar="PATH", help="write the 0.01 s log as CSV")
+    circ.set_defaults(func=cmd_circuit)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except UsageError as exc:
+        print(f"sumo-lpv: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("sumo-lpv: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,55 @@
+"""The controller interface every simulator drives, and its input and output types."""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple, Protocol
+
+from sumo_lpv.vehicle.model import VehicleState
+
+
+class ReferencePoint(NamedTuple):
+    """Desired CoG pose and motion at one instant (world frame, SI units, radians)."""
+
+    x: float
+    y: float
+    yaw: float
+    speed: float
+    yaw_rate: float
+    accel: float = 0.0
+    curvature: float = 0.0
+
+
+class Actuation(NamedTuple):
+    """Commands to the plant: rear force [N] (negative brakes) and front steering [rad]."""
+
+    force: float
+    steer: float
+
+
+class Controller(Protocol):
+    """Called once per inner sample (``sample_time_s``) with the measured state."""
+
+    name: str
+    sample_time_s: float
+    saturation_count: int
+
+    def reset(self, state: VehicleState) -> None:
+        """Forget all internal state and start from ``state``."""
+
+    def step(self, state: VehicleState, reference: ReferencePoint) -> Actuation:
+        """Commands to hold until the next call."""
+
+
+def wrap_angle(angle: float) -> float:
+    """Angle wrapped to [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def body_frame_errors(
+    x: float, y: float, yaw: float, reference: ReferencePoint
+) -> tuple[float, float, float]:
+    """(x_e, y_e, theta_e) of the paper's eq. 9: the world error rotated into the frame ``yaw``."""
+    dx, dy = reference.x - x, reference.y - y
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c * dx + s * dy, -s * dx + c * dy, wrap_angle(reference.yaw - yaw)

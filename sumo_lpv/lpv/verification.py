@@ -1,0 +1,126 @@
+"""A-posteriori verification of a gain-scheduled design over a dense scheduling grid.
+
+The solver's status is not trusted. At every grid point theta (not only the vertices: the
+dynamic A is not affine in v) with the interpolated gain K(theta):
+
+- the continuous closed-loop poles of A(theta) + B K(theta) must satisfy
+  -max_decay <= Re s <= -min_decay;
+- the Lyapunov certificate He((A + B K) P) + 2 min_decay P <= 0 must hold with the design's
+  common P (quadratic stability with decay, also for time-varying theta within the grid);
+- the zero-order-hold loop x+ = (Phi + Gamma K) x at the sample time actually used must have
+  spectral radius < 1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+from sumo_lpv.lpv.gain_schedule import GainSchedule
+
+TOLERANCE = 1e-6
+"""Relative slack allowed on the pole bounds and on the certificate."""
+
+
+@dataclass(frozen=True)
+class LoopReport:
+    """Worst values over the grid of one loop, and where they occur."""
+
+    points: int
+    slowest_pole_real: float  # max Re s over the grid (must be <= -min_decay)
+    slowest_at: list[float]
+    fastest_pole_real: float  # min Re s over the grid (must be >= -max_decay, if bounded)
+    fastest_at: list[float]
+    certificate_margin: float  # max eig of He((A+BK)P) + 2 min_decay P, relative to |P|
+    certificate_at: list[float]
+    spectral_radius: float  # ZOH loop at sample_time_s (must be < 1)
+    spectral_radius_at: list[float]
+    sample_time_s: float
+    min_decay: float
+    max_decay: float | None
+    passed: bool
+    failures: list[str]
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Zero-order-hold discretisation (Phi, Gamma) of (A, B) with step h seconds."""
+    n, m = B.shape
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A, B
+    E = expm(M * h)
+    return E[:n, :n], E[:n, n:]
+
+
+def verify_loop(
+    A_of: Callable[[np.ndarray], np.ndarray],
+    B: np.ndarray,
+    schedule: GainSchedule,
+    P: np.ndarray | None,
+    grid: np.ndarray,
+    min_decay: float,
+    max_decay: float | None,
+    sample_time_s: float,
+) -> LoopReport:
+    """Check the design of one loop on ``grid`` (rows are scheduling points)."""
+    slow = (-np.inf, None)
+    fast = (np.inf, None)
+    cert = (-np.inf, None)
+    radius = (-np.inf, None)
+    p_norm = float(np.linalg.eigvalsh(P).max()) if P is not None else 1.0
+    for point in grid:
+        A = A_of(point)
+        K = schedule.gain(tuple(point))
+        Acl = A + B @ K
+        poles = np.linalg.eigvals(Acl)
+        if poles.real.max() > slow[0]:
+            slow = (float(poles.real.max()), point)
+        if poles.real.min() < fast[0]:
+            fast = (float(poles.real.min()), point)
+        if P is not None:
+            H = Acl @ P + P @ Acl.T + 2 * min_decay * P
+            margin = float(np.linalg.eigvalsh(0.5 * (H + H.T)).max()) / p_norm
+            if margin > cert[0]:
+                cert = (margin, point)
+        Phi, Gamma = zoh(A, B, sample_time_s)
+        rho = float(np.abs(np.linalg.eigvals(Phi + Gamma @ K)).max())
+        if rho > radius[0]:
+            radius = (rho, point)
+    def at(entry):
+        return [float(v) for v in entry[1]] if entry[1] is not None else []
+
+    failures = []
+    scale = max(1.0, abs(min_decay), abs(max_decay or 0.0))
+    if slow[0] > -min_decay + TOLERANCE * scale:
+        failures.append(f"slowest pole Re {slow[0]:.4g} > -{min_decay} at {at(slow)}")
+    if max_decay is not None and fast[0] < -max_decay - TOLERANCE * scale:
+        failures.append(f"fastest pole Re {fast[0]:.4g} < -{max_decay} at {at(fast)}")
+    if P is not None and cert[0] > TOLERANCE:
+        failures.append(f"Lyapunov certificate violated ({cert[0]:.3g}) at {at(cert)}")
+    if radius[0] >= 1.0:
+        failures.append(
+            f"discrete loop at {sample_time_s} s unstable (rho {radius[0]:.4f}) "
+            f"at {at(radius)}"
+        )
+
+    return LoopReport(
+        points=len(grid),
+        slowest_pole_real=slow[0],
+        slowest_at=at(slow),
+        fastest_pole_real=fast[0],
+        fastest_at=at(fast),
+        certificate_margin=cert[0] if P is not None else float("nan"),
+        certificate_at=at(cert),
+        spectral_radius=radius[0],
+        spectral_radius_at=at(radius),
+        sample_time_s=sample_time_s,
+        min_decay=min_decay,
+        max_decay=max_decay,
+        passed=not failures,
+        failures=failures,
+    )
