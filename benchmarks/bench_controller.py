@@ -15,14 +15,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from machine import describe  # noqa: E402
+from machine import describe
 
-from sumo_lpv.control.cascade import LPVCascade  # noqa: E402
-from sumo_lpv.planning.slip import SteadySlip  # noqa: E402
-from sumo_lpv.planning.speed_profile import SpeedLimits  # noqa: E402
-from sumo_lpv.planning.synthetic import paper_circuit  # noqa: E402
-from sumo_lpv.planning.trajectory import Trajectory  # noqa: E402
-from sumo_lpv.vehicle import BicyclePlant  # noqa: E402
+from sumo_lpv.control.cascade import LPVCascade
+from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.speed_profile import SpeedLimits
+from sumo_lpv.planning.synthetic import paper_circuit
+from sumo_lpv.planning.trajectory import Trajectory
+from sumo_lpv.vehicle import BicyclePlant
 
 
 def record_run(controller, trajectory, params):
