@@ -1,4 +1,4 @@
-"""Command line: ``sumo-lpv synthesize`` and ``sumo-lpv circuit``.
+"""Command line: ``sumo-lpv run``, ``plot``, ``synthesize``, ``circuit``, ``networks build``.
 
 Errors in the user's input end the program with one line on stderr and exit code 2.
 """
@@ -124,9 +124,131 @@ def cmd_circuit(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_overrides(args: argparse.Namespace) -> dict:
+    overrides: dict = {}
+    for key in ("seed", "duration", "density", "controller"):
+        value = getattr(args, key, None)
+        if value is not None:
+            overrides[key] = value
+    ego: dict = {}
+    if args.ego_route:
+        ego["route"] = args.ego_route.replace(",", " ").split()
+    if args.ego_from or args.ego_to:
+        ego["from"], ego["to"] = args.ego_from or "", args.ego_to or ""
+    if ego:
+        overrides["ego"] = ego
+    sumo: dict = {}
+    if args.gui:
+        sumo.update(gui=True, backend="traci")
+    if sumo:
+        overrides["sumo"] = sumo
+    output: dict = {}
+    if args.log_rate:
+        output["log_rate"] = args.log_rate
+    if args.no_plots:
+        output["plots"] = False
+    if output:
+        overrides["output"] = output
+    return overrides
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from sumo_lpv.config import ConfigError, load_scenario
+    from sumo_lpv.run import execute
+    from sumo_lpv.sumo.network import RouteError
+    from sumo_lpv.sumo.sumocfg import SumocfgError
+
+    try:
+        scenario = load_scenario(Path(args.target), _run_overrides(args))
+    except (ConfigError, SumocfgError) as exc:
+        raise UsageError(str(exc)) from None
+    out = Path(args.out) if args.out else Path("runs") / scenario.run_name
+    progress = None if args.quiet else _progress_bar(scenario.duration)
+    try:
+        result = execute(scenario, out, progress=progress)
+    except RouteError as exc:
+        raise UsageError(f"{args.target}: key 'ego': {exc}") from None
+    finally:
+        if progress is not None:
+            progress.close()
+    s = result.summary
+    print(f"{s['status']}: {s['distance_m']:.0f} m of {s['route_length_m']:.0f} m in "
+          f"{s['sim_time_s']:.0f} s simulated ({s['wall_time_s']:.1f} s wall), RMSE speed "
+          f"{s['rmse_speed_mps']:.3f} m/s, lateral {s['rmse_lat_m']:.3f} m, collisions "
+          f"{s['collisions']}, red-light violations {s['red_light_violations']} -> {out}")
+    return 0
+
+
+class _progress_bar:
+    """tqdm over simulated seconds, on stderr."""
+
+    def __init__(self, total: float) -> None:
+        from tqdm import tqdm
+
+        self._bar = tqdm(total=round(total), unit="sim s", file=sys.stderr, leave=False,
+                         disable=None)
+        self._done = 0
+
+    def __call__(self, sim_time: float, _total: float) -> None:
+        now = int(sim_time)
+        if now > self._done:
+            self._bar.update(now - self._done)
+            self._done = now
+
+    def close(self) -> None:
+        self._bar.close()
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from sumo_lpv.plots import plot_run
+
+    run_dir = Path(args.run_dir)
+    if not (run_dir / "trajectory.csv").is_file():
+        raise UsageError(f"{run_dir}: no trajectory.csv (expected a run directory)")
+    for path in plot_run(run_dir):
+        print(path)
+    return 0
+
+
+def cmd_networks_build(args: argparse.Namespace) -> int:
+    from sumo_lpv.sumo.netbuild import BUILDERS, build
+
+    if args.name not in BUILDERS:
+        raise UsageError(f"unknown network '{args.name}'; expected one of "
+                         f"{', '.join(sorted(BUILDERS))}")
+    folder = Path(args.folder) if args.folder else Path("networks") / args.name
+    print(build(args.name, folder))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sumo-lpv", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="drive the LPV ego through a SUMO network with traffic")
+    run.add_argument("target", help="network folder, scenario .toml, .net.xml or .sumocfg")
+    run.add_argument("--seed", type=int)
+    run.add_argument("--duration", type=float, help="simulated seconds")
+    run.add_argument("--density", type=float, help="vehicles per hour per km of lane")
+    run.add_argument("--controller", help="controller name (default lpv)")
+    run.add_argument("--out", help="run directory (default runs/<name>-seed<N>)")
+    run.add_argument("--ego-route", help="the ego's edges, comma or space separated")
+    run.add_argument("--ego-from", help="the ego's first edge")
+    run.add_argument("--ego-to", help="the ego's last edge")
+    run.add_argument("--gui", action="store_true", help="watch it in sumo-gui (traci)")
+    run.add_argument("--log-rate", choices=("outer", "inner"),
+                     help="trajectory rows every 0.1 s (outer) or 0.01 s (inner)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--no-plots", action="store_true", help="do not draw plots/")
+    run.set_defaults(func=cmd_run)
+    plot = sub.add_parser("plot", help="redraw the plots of a run directory")
+    plot.add_argument("run_dir")
+    plot.set_defaults(func=cmd_plot)
+    networks = sub.add_parser("networks", help="shipped networks")
+    net_sub = networks.add_subparsers(dest="networks_command", required=True)
+    net_build = net_sub.add_parser("build", help="rebuild a shipped network from its script")
+    net_build.add_argument("name")
+    net_build.add_argument("--folder", help="output folder (default networks/NAME)")
+    net_build.set_defaults(func=cmd_networks_build)
     syn = sub.add_parser("synthesize", help="solve the LMI problems, verify, print the gains")
     syn.add_argument("--objective", choices=("h2", "center"), default="h2",
                      help="objective of the kinematic design (the dynamic one is h2)")

@@ -1,23 +1,12 @@
-"""The controller interface every simulator drives, and its input and output types."""
+"""The controller interface every simulator drives, and its output type."""
 
 from __future__ import annotations
 
 import math
 from typing import NamedTuple, Protocol
 
+from sumo_lpv.planning.reference import ReferencePoint
 from sumo_lpv.vehicle.model import VehicleState
-
-
-class ReferencePoint(NamedTuple):
-    """Desired CoG pose and motion at one instant (world frame, SI units, radians)."""
-
-    x: float
-    y: float
-    yaw: float
-    speed: float
-    yaw_rate: float
-    accel: float = 0.0
-    curvature: float = 0.0
 
 
 class Actuation(NamedTuple):

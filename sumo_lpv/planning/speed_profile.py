@@ -44,54 +44,86 @@ def speed_envelope(s: np.ndarray, cap: np.ndarray, accel: float, decel: float,
     return np.sqrt(v2)
 
 
+STOP_ENGAGE = 0.25
+"""Share of the braking limit at which a reference starts gliding to a stop point."""
+
+
+def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: float,
+            limits: SpeedLimits, dt: float, max_decel: float | None = None,
+            ) -> tuple[float, float, float]:
+    """One jerk-limited step of a reference that tracks an envelope; returns (s, v, a).
+
+    a_des = a_env + speed_gain (v_env - v), with a_env (the envelope's own acceleration,
+    read ahead by the caller) scaled by v / v_env when braking, since a car below the
+    envelope needs to brake less. When ``rest`` (m to a point where the car must stand) is
+    finite and the constant deceleration that stops exactly there, v^2 / (2 rest), exceeds
+    ``STOP_ENGAGE`` of the braking limit, that deceleration is used instead (or less
+    acceleration, never more), so the car glides to rest at the point instead of speeding
+    towards it and braking late. ``max_decel`` overrides ``limits.max_decel`` (emergency braking).
+    """
+    decel = limits.max_decel if max_decel is None else max_decel
+    if a_env < 0.0 and v_env > 1e-3:
+        a_env *= min(v / v_env, 1.0)
+    a_des = a_env + limits.speed_gain * (v_env - v)
+    if rest > 1e-6 and v * v / (2.0 * rest) >= STOP_ENGAGE * limits.max_decel:
+        a_des = min(a_des, -v * v / (2.0 * rest))
+    a_des = min(max(a_des, -decel), limits.max_accel)
+    step = limits.max_jerk * dt
+    a += min(max(a_des - a, -step), step)
+    v_next = v + a * dt
+    if v_next <= 0.0 or (rest < 0.01 and v_next < 0.05):  # rest rather than reverse
+        v_next, a = 0.0, 0.0
+    return min(s + 0.5 * (v + v_next) * dt, s + max(rest, 0.0)), v_next, a
+
+
+def read_envelope(grid: np.ndarray, envelope: np.ndarray, accel: np.ndarray, s: float,
+                  s_preview: float) -> tuple[float, float]:
+    """(v_env, a_env): the lowest envelope speed between ``s`` and ``s_preview`` and the
+    envelope's acceleration there. Reading the minimum, not the value at the preview
+    point, keeps a car in a tight curve from speeding up for the straight after it."""
+    lo = int(np.searchsorted(grid, s))
+    hi = int(np.searchsorted(grid, s_preview, side="right"))
+    v_here = float(np.interp(s, grid, envelope))
+    a_here = float(np.interp(s, grid, accel))
+    if hi <= lo:
+        v_p = float(np.interp(s_preview, grid, envelope))
+        return (v_p, float(np.interp(s_preview, grid, accel))) if v_p < v_here \
+            else (v_here, a_here)
+    k = lo + int(np.argmin(envelope[lo:hi]))
+    v_p = float(np.interp(s_preview, grid, envelope))
+    best = min((v_here, a_here), (float(envelope[k]), float(accel[k])),
+               (v_p, float(np.interp(s_preview, grid, accel))))
+    return best
+
+
+def preview_time(limits: SpeedLimits) -> float:
+    """t_p = (max_accel + max_decel) / (2 max_jerk): the time the jerk limit needs to turn
+    acceleration into braking; envelopes are read v t_p ahead."""
+    return (limits.max_accel + limits.max_decel) / (2.0 * limits.max_jerk)
+
+
 def follow_envelope(
     s_grid: np.ndarray, envelope: np.ndarray, limits: SpeedLimits, dt: float,
     dwell_s: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Jerk-limited motion from rest that tracks ``envelope(s)``; returns t, s, v, a arrays.
-
-    a_des = a_env(s_p) + speed_gain (v_env(s_p) - v), clipped to the accel limits and
-    reached with at most ``max_jerk``; a_env = d(v_env^2)/ds / 2 is scaled by v / v_env when
-    braking, since a car below the envelope needs to brake less. The envelope is read at the
-    preview point s_p = s + v t_p, t_p = (max_accel + max_decel) / (2 max_jerk), the time
-    the jerk limit needs to turn acceleration into braking. Near the end, once the constant
-    deceleration that stops exactly there, v^2 / (2 d_rest), exceeds half of ``max_decel``,
-    it takes over, so the car comes to rest at the end of the grid. The arrays end
-    ``dwell_s`` seconds after that.
-    """
-    dv2 = np.gradient(envelope**2, s_grid)
+    """Jerk-limited motion from rest along ``envelope(s)`` (see ``advance``) to a stop at
+    the end of the grid; returns t, s, v, a arrays ending ``dwell_s`` seconds after it."""
+    accel = 0.5 * np.gradient(envelope**2, s_grid)
     s, v, a = float(s_grid[0]), 0.0, 0.0
     end = float(s_grid[-1])
-    djerk = limits.max_jerk * dt
-    preview = (limits.max_accel + limits.max_decel) / (2.0 * limits.max_jerk)
-    ss, vs, acc = [], [], []
+    preview = preview_time(limits)
+    ss, vs, acc = [s], [v], [a]
     stopped_for = -1.0  # negative until the car rests at the end
     while stopped_for < dwell_s:
+        if len(ss) > 10**7:
+            raise RuntimeError("speed profile does not reach the end of the path")
+        v_env, a_env = read_envelope(s_grid, envelope, accel, s, s + v * preview)
+        s, v, a = advance(s, v, a, v_env, a_env, end - s, limits, dt)
+        s = min(s, end)
+        if v == 0.0 and end - s < 0.05:
+            stopped_for = max(stopped_for, 0.0) + dt
         ss.append(s)
         vs.append(v)
         acc.append(a)
-        if len(ss) > 10**7:
-            raise RuntimeError("speed profile does not reach the end of the path")
-        s_p = s + v * preview
-        v_env = float(np.interp(s_p, s_grid, envelope))
-        a_env = 0.5 * float(np.interp(s_p, s_grid, dv2))
-        if a_env < 0.0 and v_env > 1e-3:
-            a_env *= min(v / v_env, 1.0)
-        a_des = a_env + limits.speed_gain * (v_env - v)
-        rest = end - s
-        if rest > 1e-6 and v * v / (2.0 * rest) >= 0.5 * limits.max_decel:
-            a_des = -v * v / (2.0 * rest)
-        a_des = min(max(a_des, -limits.max_decel), limits.max_accel)
-        a += min(max(a_des - a, -djerk), djerk)
-        v_next = v + a * dt
-        if v_next <= 0.0 or (rest < 0.01 and v_next < 0.05):  # rest rather than reverse
-            v_next, a = 0.0, 0.0
-        s = min(s + 0.5 * (v + v_next) * dt, end)
-        v = v_next
-        if v == 0.0 and end - s < 0.05:
-            stopped_for = max(stopped_for, 0.0) + dt
-    ss.append(s)
-    vs.append(v)
-    acc.append(a)
     t = dt * np.arange(len(ss))
     return t, np.array(ss), np.array(vs), np.array(acc)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sumo_lpv.control.base import ReferencePoint
 from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.reference import ReferencePoint, reference_at
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import (
     SpeedLimits,
@@ -68,10 +68,5 @@ class Trajectory:
         s = float(self.s[i] + w * (self.s[i + 1] - self.s[i]))
         v = float(self.v[i] + w * (self.v[i + 1] - self.v[i]))
         a = float(self.a[i] + w * (self.a[i + 1] - self.a[i]))
-        x, y, heading, kappa, dkappa = self.path.at(s)
-        yaw, yaw_rate = heading, v * kappa
-        if self.slip is not None:
-            yaw -= self.slip.slip(v, kappa)
-            yaw_rate -= self.slip.slip_rate(v, a, kappa, dkappa)
-        return ReferencePoint(x, y, yaw, v, yaw_rate, a, kappa)
+        return reference_at(self.path, s, v, a, self.slip)
 

@@ -56,3 +56,20 @@ class VehicleParams:
     def max_deceleration(self) -> float:
         """Strongest deceleration in m/s^2 at low speed: full brake plus friction."""
         return (-self.min_force + self.friction_force) / self.mass
+
+
+@dataclass(frozen=True)
+class BodyGeometry:
+    """Outer dimensions, for placing the car in traffic (not part of the dynamics)."""
+
+    front_overhang: float = 0.6  # m, front axle to front bumper
+    rear_overhang: float = 0.6  # m, rear axle to rear bumper
+    width: float = 1.6  # m
+
+    def length(self, params: VehicleParams) -> float:
+        """Bumper to bumper, m."""
+        return self.front_overhang + params.wheelbase + self.rear_overhang
+
+    def cog_to_front(self, params: VehicleParams) -> float:
+        """CoG to front bumper, m."""
+        return params.a + self.front_overhang

@@ -1,0 +1,308 @@
+"""Scenario configuration: frozen dataclasses, loaded from TOML and validated in one place.
+
+Every bad value becomes a ``ConfigError`` whose message names the file, the key and what
+was expected; the CLI prints it as one line and exits with code 2. Units are SI (m, s,
+m/s); ``density`` is vehicles inserted per hour per km of lane (randomTrips'
+``--insertion-density``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+CONTROLLERS = ("lpv",)
+LOG_RATES = ("outer", "inner")
+
+
+class ConfigError(ValueError):
+    """A scenario file or option that cannot be used; the message is one line."""
+
+
+@dataclass(frozen=True)
+class EgoConfig:
+    """The automated vehicle: its route (edge IDs) or its origin and destination edges."""
+
+    route: tuple[str, ...] = ()
+    origin: str = ""  # TOML key "from"
+    destination: str = ""  # TOML key "to"
+    via: tuple[str, ...] = ()  # edges the route from "from" to "to" must pass, in order
+    depart: float = 0.0  # s
+    min_route_length: float = 1000.0  # m, for a route chosen by the seed
+    vehicle_id: str = "ego"
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Local planner limits (SI units)."""
+
+    max_speed: float = 13.89  # m/s, on top of the lane speed limits
+    max_lateral_accel: float = 1.5  # m/s^2
+    max_accel: float = 1.0  # m/s^2
+    max_decel: float = 3.0  # m/s^2, comfortable braking
+    emergency_decel: float = 6.0  # m/s^2, used only when a leader forces it
+    max_jerk: float = 1.5  # m/s^3
+    min_gap: float = 2.5  # m, bumper to bumper when standing behind a leader
+    time_headway: float = 1.2  # s
+    stop_line_margin: float = 1.5  # m between front bumper and stop line when waiting
+    horizon: float = 200.0  # m of route looked at ahead
+    curvature_smoothing: float = 4.0  # m, window of the curvature estimate
+
+
+@dataclass(frozen=True)
+class SumoConfig:
+    """SUMO options."""
+
+    step_length: float = 0.1  # s
+    gui: bool = False
+    backend: str = "libsumo"  # or "traci"
+    collision_action: str = "warn"
+    extra_args: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    log_rate: str = "outer"  # "outer": every 0.1 s, "inner": every 0.01 s
+    plots: bool = True
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One run: a network, traffic, the ego and its controller."""
+
+    network: Path
+    name: str = ""
+    seed: int = 1
+    duration: float = 600.0  # s
+    density: float = 20.0  # vehicles / h / km of lane
+    controller: str = "lpv"
+    routes: tuple[Path, ...] = ()  # background traffic files instead of random trips
+    sumocfg: Path | None = None
+    ego: EgoConfig = field(default_factory=EgoConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    sumo: SumoConfig = field(default_factory=SumoConfig)
+    output: OutputConfig = field(default_factory=OutputConfig)
+
+    @property
+    def run_name(self) -> str:
+        return f"{self.name or self.network.stem.removesuffix('.net')}-seed{self.seed}"
+
+
+_TABLES = {"ego": EgoConfig, "planner": PlannerConfig, "sumo": SumoConfig,
+           "output": OutputConfig}
+_FIELD_TO_TOML = {"origin": "from", "destination": "to"}
+
+
+def _check(source: str, key: str, value: Any, annotation: Any) -> Any:
+    """Convert a TOML value to the field's type or raise ConfigError."""
+    origin = typing.get_origin(annotation)
+    if annotation is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{source}: key '{key}' must be true or false, got {value!r}")
+        return value
+    if annotation is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{source}: key '{key}' must be an integer, got {value!r}")
+        return value
+    if annotation is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"{source}: key '{key}' must be a number, got {value!r}")
+        return float(value)
+    if annotation is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{source}: key '{key}' must be a string, got {value!r}")
+        return value
+    if origin is tuple:
+        if not isinstance(value, list):
+            raise ConfigError(f"{source}: key '{key}' must be a list, got {value!r}")
+        item = typing.get_args(annotation)[0]
+        return tuple(_check(source, key, v, item) for v in value)
+    if origin is types.UnionType:  # Path | None
+        return None if value is None else _check(source, key, value, typing.get_args(annotation)[0])
+    if annotation is Path:
+        if not isinstance(value, str):
+            raise ConfigError(f"{source}: key '{key}' must be a path string, got {value!r}")
+        return Path(value)
+    raise TypeError(f"unsupported config type {annotation}")
+
+
+def _build(kind: type, values: dict, source: str, prefix: str = "") -> Any:
+    hints = typing.get_type_hints(kind)
+    allowed = {_FIELD_TO_TOML.get(f.name, f.name): f.name for f in dataclasses.fields(kind)}
+    kwargs = {}
+    for toml_key, value in values.items():
+        if toml_key not in allowed:
+            raise ConfigError(f"{source}: unknown key '{prefix}{toml_key}'; expected one of "
+                              f"{', '.join(sorted(allowed))}")
+        name = allowed[toml_key]
+        kwargs[name] = _check(source, f"{prefix}{toml_key}", value, hints[name])
+    return kind(**kwargs)
+
+
+def _validate(s: Scenario, source: str) -> None:
+    def need(ok: bool, key: str, expected: str, value: Any) -> None:
+        if not ok:
+            raise ConfigError(f"{source}: key '{key}' must be {expected}, got {value!r}")
+
+    need(s.seed >= 0, "seed", ">= 0", s.seed)
+    need(s.duration > 0, "duration", "> 0 (seconds)", s.duration)
+    need(s.density >= 0, "density", ">= 0 (vehicles per hour per km of lane)", s.density)
+    need(s.controller in CONTROLLERS, "controller", f"one of {', '.join(CONTROLLERS)}",
+         s.controller)
+    need(s.ego.depart >= 0, "ego.depart", ">= 0", s.ego.depart)
+    need(not (s.ego.route and (s.ego.origin or s.ego.destination or s.ego.via)), "ego.route",
+         "given alone, without ego.from / ego.to / ego.via", list(s.ego.route))
+    need(not s.ego.via or bool(s.ego.origin), "ego.via", "given with ego.from and ego.to",
+         list(s.ego.via))
+    need(bool(s.ego.origin) == bool(s.ego.destination), "ego.from",
+         "given together with ego.to", s.ego.origin or s.ego.destination)
+    for f in dataclasses.fields(PlannerConfig):
+        value = getattr(s.planner, f.name)
+        need(value > 0, f"planner.{f.name}", "> 0", value)
+    need(s.planner.emergency_decel >= s.planner.max_decel, "planner.emergency_decel",
+         ">= planner.max_decel", s.planner.emergency_decel)
+    need(s.sumo.step_length in (0.1,), "sumo.step_length", "0.1 (the kinematic loop's period)",
+         s.sumo.step_length)
+    need(s.sumo.backend in ("libsumo", "traci"), "sumo.backend", "libsumo or traci",
+         s.sumo.backend)
+    need(s.sumo.collision_action in ("warn", "none", "teleport", "remove"),
+         "sumo.collision_action", "warn, none, teleport or remove", s.sumo.collision_action)
+    need(s.output.log_rate in LOG_RATES, "output.log_rate", "outer or inner", s.output.log_rate)
+    need(s.network.is_file(), "network", "an existing .net.xml file", str(s.network))
+    for route in s.routes:
+        need(route.is_file(), "routes", "existing route files", str(route))
+
+
+def scenario_from_dict(data: dict, source: str, base: Path) -> Scenario:
+    """Build and validate a Scenario; relative paths are relative to ``base``."""
+    data = dict(data)
+    tables = {}
+    for name in _TABLES:
+        table = data.pop(name, {})
+        if not isinstance(table, dict):
+            raise ConfigError(f"{source}: '{name}' must be a table [{name}]")
+        tables[name] = _build(_TABLES[name], table, source, f"{name}.")
+    if "network" not in data:
+        raise ConfigError(f"{source}: missing key 'network' (path of a .net.xml or a folder)")
+    top = _build(_TopLevel, data, source)
+    network = _resolve(base, top.network)
+    if network.is_dir():
+        network = find_network(network, source)
+    scenario = Scenario(
+        network=network, name=top.name, seed=top.seed, duration=top.duration,
+        density=top.density, controller=top.controller,
+        routes=tuple(_resolve(base, r) for r in top.routes),
+        sumocfg=_resolve(base, top.sumocfg) if top.sumocfg else None, **tables,
+    )
+    _validate(scenario, source)
+    return scenario
+
+
+@dataclass(frozen=True)
+class _TopLevel:
+    network: Path
+    name: str = ""
+    seed: int = 1
+    duration: float = 600.0
+    density: float = 20.0
+    controller: str = "lpv"
+    routes: tuple[Path, ...] = ()
+    sumocfg: Path | None = None
+
+
+def _resolve(base: Path, path: Path) -> Path:
+    return path if path.is_absolute() else (base / path).resolve()
+
+
+def find_network(folder: Path, source: str) -> Path:
+    """The single ``*.net.xml`` in a network folder."""
+    nets = sorted(folder.glob("*.net.xml"))
+    if len(nets) != 1:
+        raise ConfigError(f"{source}: network folder {folder} must hold exactly one "
+                          f".net.xml, found {len(nets)}")
+    return nets[0]
+
+
+def read_toml(path: Path) -> dict:
+    """Parse a TOML file; ConfigError naming the file when unreadable or malformed."""
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: file not found") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: malformed TOML ({exc})") from None
+
+
+def merge(base: dict, overrides: dict) -> dict:
+    """Deep merge of TOML-like dicts; ``overrides`` wins."""
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def load_scenario(target: Path, overrides: dict | None = None) -> Scenario:
+    """A scenario from a network folder, a scenario .toml, a .net.xml or a .sumocfg.
+
+    ``overrides`` (command-line options) win over the files.
+    """
+    target = Path(target)
+    overrides = overrides or {}
+    source = str(target)
+    if not target.exists():
+        raise ConfigError(f"{target}: no such file or folder (expected a network folder, a "
+                          f"scenario .toml, a .net.xml or a .sumocfg)")
+    if target.is_dir():
+        net = find_network(target, source)
+        defaults = target / "scenario.toml"
+        data = read_toml(defaults) if defaults.exists() else {}
+        source = str(defaults) if defaults.exists() else source
+        data = merge({**data, "network": str(net.resolve())}, overrides)
+        return scenario_from_dict(data, source, target.resolve())
+    if target.suffix == ".toml":
+        return scenario_from_dict(merge(read_toml(target), overrides), source,
+                                  target.resolve().parent)
+    if target.name.endswith(".net.xml"):
+        return scenario_from_dict(merge({"network": str(target.resolve())}, overrides),
+                                  source, target.resolve().parent)
+    if target.suffix == ".sumocfg":
+        from sumo_lpv.sumo.sumocfg import read_sumocfg
+
+        network, routes = read_sumocfg(target)
+        data = merge({"network": str(network), "routes": [str(r) for r in routes],
+                      "sumocfg": str(target.resolve()), "density": 0.0}, overrides)
+        return scenario_from_dict(data, source, target.resolve().parent)
+    raise ConfigError(f"{target}: expected a network folder, a .toml, a .net.xml or a .sumocfg")
+
+
+def scenario_to_dict(s: Scenario) -> dict:
+    """The fully resolved scenario as TOML-ready data (absolute paths)."""
+    def table(obj) -> dict:
+        out = {}
+        for f in dataclasses.fields(obj):
+            value = getattr(obj, f.name)
+            key = _FIELD_TO_TOML.get(f.name, f.name)
+            out[key] = list(value) if isinstance(value, tuple) else value
+        return out
+
+    data = {
+        "network": str(s.network), "name": s.name, "seed": s.seed, "duration": s.duration,
+        "density": s.density, "controller": s.controller,
+        "routes": [str(r) for r in s.routes],
+    }
+    if s.sumocfg is not None:
+        data["sumocfg"] = str(s.sumocfg)
+    for name in _TABLES:
+        data[name] = table(getattr(s, name))
+    return data

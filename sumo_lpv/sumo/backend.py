@@ -1,0 +1,153 @@
+"""The small SUMO interface the run uses, over libsumo (default) or traci (sumo-gui).
+
+Everything crossing it is in sumo-lpv's frame: CoG positions in m, yaw in rad
+counter-clockwise from east, speeds in m/s. The conversion to SUMO's front-bumper
+positions and navigation degrees happens here, in ``ApiBackend``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Protocol
+
+from sumo_lpv.sumo import binaries
+from sumo_lpv.sumo.conventions import (
+    cog_to_front_bumper,
+    front_bumper_to_cog,
+    sumo_angle_to_yaw,
+    yaw_to_sumo_angle,
+)
+
+SPEED_MODE_EXTERNAL = 32  # SUMO checks nothing; the controller owns the speed
+LANE_CHANGE_MODE_OFF = 0
+KEEP_ROUTE_EXACT = 3  # map onto the route, but keep the exact x, y (bits 1 and 2)
+
+
+@dataclass(frozen=True)
+class TlsAhead:
+    tls_id: str
+    link_index: int
+    distance: float  # m, front bumper to the stop line
+    state: str  # one of SUMO's link states: r, y, g, G, ...
+
+
+@dataclass(frozen=True)
+class Surroundings:
+    """What the ego's planner needs from SUMO at one step."""
+
+    edge: str
+    lane_index: int
+    lateral_offset: float  # m, SUMO vehicle position (front bumper) from the lane centre
+    leader_id: str  # "" when there is none within the look-ahead
+    leader_gap: float  # m, ego front bumper to leader rear bumper
+    leader_speed: float  # m/s
+    next_tls: TlsAhead | None
+
+
+class SumoBackend(Protocol):
+    def start(self, args: list[str]) -> None: ...
+    def close(self) -> None: ...
+    def step(self) -> None: ...
+    def time(self) -> float: ...
+    def add_vehicle(self, vehicle_id: str, edges: list[str], depart: float,
+                    type_id: str) -> None: ...
+    def add_vehicle_type(self, type_id: str, length: float, width: float,
+                         min_gap: float) -> None: ...
+    def has_vehicle(self, vehicle_id: str) -> bool: ...
+    def take_control(self, vehicle_id: str) -> None: ...
+    def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
+              edge: str, lane_index: int) -> None: ...
+    def pose(self, vehicle_id: str) -> tuple[float, float, float, float]: ...
+    def surroundings(self, vehicle_id: str, look_ahead: float) -> Surroundings: ...
+    def collisions(self) -> list[tuple[str, str]]: ...
+    def teleported(self) -> list[str]: ...
+    def vehicle_count(self) -> int: ...
+
+
+class ApiBackend:
+    """libsumo or traci: both expose the same TraCI functions."""
+
+    def __init__(self, module: str = "libsumo", gui: bool = False,
+                 cog_to_front: float = 0.0) -> None:
+        if module not in ("libsumo", "traci"):
+            raise ValueError("module must be 'libsumo' or 'traci'")
+        if gui and module != "traci":
+            raise ValueError("sumo-gui needs the traci backend")
+        self.api = importlib.import_module(module)
+        self.gui = gui
+        self.offset = cog_to_front
+
+    def start(self, args: list[str]) -> None:
+        binary = binaries.binary("sumo-gui" if self.gui else "sumo")
+        self.api.start([str(binary), *args])
+
+    def close(self) -> None:
+        self.api.close()
+
+    def step(self) -> None:
+        self.api.simulationStep()
+
+    def time(self) -> float:
+        return float(self.api.simulation.getTime())
+
+    def add_vehicle_type(self, type_id: str, length: float, width: float,
+                         min_gap: float) -> None:
+        vt = self.api.vehicletype
+        vt.copy("DEFAULT_VEHTYPE", type_id)
+        vt.setLength(type_id, length)
+        vt.setWidth(type_id, width)
+        vt.setMinGap(type_id, min_gap)
+
+    def add_vehicle(self, vehicle_id: str, edges: list[str], depart: float,
+                    type_id: str) -> None:
+        route_id = f"{vehicle_id}_route"
+        self.api.route.add(route_id, edges)
+        self.api.vehicle.add(vehicle_id, route_id, typeID=type_id, depart=str(depart),
+                             departLane="best", departPos="base", departSpeed="0")
+
+    def has_vehicle(self, vehicle_id: str) -> bool:
+        return vehicle_id in self.api.vehicle.getIDList()
+
+    def take_control(self, vehicle_id: str) -> None:
+        self.api.vehicle.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
+        self.api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
+
+    def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
+              edge: str, lane_index: int) -> None:
+        fx, fy = cog_to_front_bumper(x, y, yaw, self.offset)
+        self.api.vehicle.moveToXY(vehicle_id, edge, lane_index, fx, fy,
+                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_EXACT)
+        self.api.vehicle.setSpeed(vehicle_id, speed)
+
+    def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
+        v = self.api.vehicle
+        fx, fy = v.getPosition(vehicle_id)
+        yaw = sumo_angle_to_yaw(v.getAngle(vehicle_id))
+        x, y = front_bumper_to_cog(fx, fy, yaw, self.offset)
+        return x, y, yaw, float(v.getSpeed(vehicle_id))
+
+    def surroundings(self, vehicle_id: str, look_ahead: float) -> Surroundings:
+        v = self.api.vehicle
+        leader = v.getLeader(vehicle_id, look_ahead)
+        leader_id, gap, leader_speed = "", float("inf"), 0.0
+        if leader and leader[0]:
+            leader_id = leader[0]
+            gap = float(leader[1]) + v.getMinGap(vehicle_id)
+            leader_speed = float(v.getSpeed(leader_id))
+        tls = v.getNextTLS(vehicle_id)
+        ahead = TlsAhead(tls[0][0], int(tls[0][1]), float(tls[0][2]), tls[0][3]) if tls else None
+        return Surroundings(
+            edge=v.getRoadID(vehicle_id), lane_index=int(v.getLaneIndex(vehicle_id)),
+            lateral_offset=float(v.getLateralLanePosition(vehicle_id)),
+            leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed, next_tls=ahead,
+        )
+
+    def collisions(self) -> list[tuple[str, str]]:
+        return [(c.collider, c.victim) for c in self.api.simulation.getCollisions()]
+
+    def teleported(self) -> list[str]:
+        return list(self.api.simulation.getStartingTeleportIDList())
+
+    def vehicle_count(self) -> int:
+        return int(self.api.vehicle.getIDCount())
