@@ -155,7 +155,7 @@ def _run_overrides(args: argparse.Namespace) -> dict:
 def cmd_run(args: argparse.Namespace) -> int:
     from sumo_lpv.config import ConfigError, load_scenario
     from sumo_lpv.run import execute
-    from sumo_lpv.sumo.network import RouteError
+    from sumo_lpv.sumo.network import NetworkError, RouteError
     from sumo_lpv.sumo.sumocfg import SumocfgError
 
     try:
@@ -163,11 +163,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     except (ConfigError, SumocfgError) as exc:
         raise UsageError(str(exc)) from None
     out = Path(args.out) if args.out else Path("runs") / scenario.run_name
-    progress = None if args.quiet else _progress_bar(scenario.duration)
+    progress = None if args.quiet else _ProgressBar(scenario.duration)
     try:
         result = execute(scenario, out, progress=progress)
     except RouteError as exc:
         raise UsageError(f"{args.target}: key 'ego': {exc}") from None
+    except NetworkError as exc:
+        raise UsageError(str(exc)) from None
     finally:
         if progress is not None:
             progress.close()
@@ -179,7 +181,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
-class _progress_bar:
+class _ProgressBar:
     """tqdm over simulated seconds, on stderr."""
 
     def __init__(self, total: float) -> None:

@@ -9,6 +9,8 @@ what was computed.
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -61,7 +63,7 @@ def resolve_route(scenario: Scenario, net) -> list[str]:
     if ego.origin:
         stops = [ego.origin, *ego.via, ego.destination]
         route = []
-        for a, b in zip(stops, stops[1:], strict=False):
+        for a, b in itertools.pairwise(stops):
             leg = shortest_route(net, a, b)
             route += leg if not route else leg[1:]
         check_route(net, route)
@@ -205,10 +207,11 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
                 break
             if abs(sur.lateral_offset) > 1.6 and not sur.edge.startswith(":"):
                 counters.off_lane_steps += 1
-            if previous_tls is not None and (tls is None or tls.tls_id != previous_tls.tls_id
-                                             or tls.link_index != previous_tls.link_index):
-                if previous_tls.state in "rR" and previous_tls.distance < 15.0:
-                    counters.red_light_violations += 1
+            passed = previous_tls is not None and (
+                tls is None or (tls.tls_id, tls.link_index)
+                != (previous_tls.tls_id, previous_tls.link_index))
+            if passed and previous_tls.state in "rR" and previous_tls.distance < 15.0:
+                counters.red_light_violations += 1
             previous_tls = tls
             if progress is not None:
                 progress(sim_time, scenario.duration)
@@ -224,10 +227,8 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
         raise
     finally:
         writer.close()
-        try:
+        with contextlib.suppress(Exception):
             backend.close()
-        except Exception:
-            pass
         summary = _summary(scenario, log, counters, controller, status, completed,
                            ego_removed, ego_teleported, distance, sim_time,
                            time.perf_counter() - wall_start, path.length, completion_time)

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
 
 from sumo_lpv.lpv.design import Design, DesignSettings, load_design, synthesize_design
+
+sys.path.insert(0, str(Path(__file__).parent))
 
 
 @pytest.fixture(scope="session")
@@ -16,3 +21,13 @@ def fresh_design() -> Design:
 @pytest.fixture(scope="session")
 def shipped_design() -> Design:
     return load_design()
+
+
+@pytest.fixture(scope="session")
+def networks(tmp_path_factory):
+    """Paths of the synthetic test networks, built once per session."""
+    import sumo_networks
+
+    root = tmp_path_factory.mktemp("networks")
+    return {name: getattr(sumo_networks, name)(root / name)
+            for name in ("straight", "curve", "ring", "signalled", "grid3")}

@@ -92,7 +92,8 @@ class LocalPlanner:
         # leader: reach its speed at gap min_gap + T v_leader; a standing leader is a stop
         target = float("inf")
         if traffic.leader_gap < float("inf"):
-            target = s_ego + traffic.leader_gap - lim.min_gap - lim.time_headway * traffic.leader_speed
+            target = (s_ego + traffic.leader_gap - lim.min_gap
+                      - lim.time_headway * traffic.leader_speed)
             if traffic.leader_speed < 0.1:
                 stops.append(s_ego + traffic.leader_gap - lim.min_gap)
         self.stop_at = min(stops)

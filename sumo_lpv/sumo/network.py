@@ -8,6 +8,7 @@ metres of the edge), never with a lateral jump.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from functools import cache
@@ -23,12 +24,25 @@ class RouteError(ValueError):
     """A route that does not fit the network; the message is one line."""
 
 
+class NetworkError(ValueError):
+    """A network file that cannot be read; the message is one line."""
+
+
 @cache
 def read_net(path: Path):
-    """The network with internal lanes (cached per path)."""
+    """The network with internal lanes (cached per path); NetworkError when unreadable."""
+    import xml.sax
+
     import sumolib
 
-    return sumolib.net.readNet(str(path), withInternal=True)
+    try:
+        net = sumolib.net.readNet(str(path), withInternal=True)
+    except (OSError, xml.sax.SAXException, ValueError, KeyError, IndexError) as exc:
+        raise NetworkError(f"{path}: key 'network': cannot read the SUMO network "
+                           f"({type(exc).__name__}: {str(exc).splitlines()[0][:120]})") from None
+    if not net.getEdges(withInternal=False):
+        raise NetworkError(f"{path}: key 'network': the network has no edges")
+    return net
 
 
 @dataclass(frozen=True)
@@ -49,7 +63,7 @@ def check_route(net, edges: list[str]) -> None:
     for edge in edges:
         if not net.hasEdge(edge):
             raise RouteError(f"edge '{edge}' is not in the network")
-    for a, b in zip(edges, edges[1:], strict=False):
+    for a, b in itertools.pairwise(edges):
         if net.getEdge(b) not in net.getEdge(a).getOutgoing():
             raise RouteError(f"edge '{a}' does not lead to '{b}' (route not connected)")
 

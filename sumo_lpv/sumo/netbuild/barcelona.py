@@ -13,6 +13,7 @@ green wave.
 
 from __future__ import annotations
 
+import itertools
 import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -82,7 +83,7 @@ def layout() -> tuple[list[Node], list[Edge]]:
     edges: list[Edge] = []
 
     def street(prefix, chain, direction, lanes, two_way_lanes, speed, priority, name, tags):
-        for idx, (a, b) in enumerate(zip(chain, chain[1:], strict=False)):
+        for idx, (a, b) in enumerate(itertools.pairwise(chain)):
             if direction >= 0:
                 edges.append(Edge(f"{prefix}{tags[0]}{idx}", a.id, b.id,
                                   lanes if direction else two_way_lanes, speed, priority, name))

@@ -43,7 +43,8 @@ def write_nodes(path: Path, nodes: list[Node]) -> None:
     lines = ["<nodes>"]
     for n in nodes:
         radius = _num(n.radius) if n.radius is not None else None
-        lines.append(f"    <node {_attrs(id=n.id, x=_num(n.x), y=_num(n.y), type=n.type, radius=radius)}/>")
+        attrs = _attrs(id=n.id, x=_num(n.x), y=_num(n.y), type=n.type, radius=radius)
+        lines.append(f"    <node {attrs}/>")
     lines.append("</nodes>")
     path.write_text("\n".join(lines) + "\n")
 
@@ -52,9 +53,9 @@ def write_edges(path: Path, edges: list[Edge]) -> None:
     lines = ["<edges>"]
     for e in edges:
         shape = " ".join(f"{_num(x)},{_num(y)}" for x, y in e.shape) or None
-        lines.append(
-            f"    <edge {_attrs(id=e.id, **{'from': e.from_node, 'to': e.to_node}, numLanes=e.lanes, speed=f'{e.speed:.2f}', priority=e.priority, name=e.name, shape=shape)}/>"
-        )
+        attrs = _attrs(id=e.id, **{"from": e.from_node, "to": e.to_node}, numLanes=e.lanes,
+                       speed=f"{e.speed:.2f}", priority=e.priority, name=e.name, shape=shape)
+        lines.append(f"    <edge {attrs}/>")
     lines.append("</edges>")
     path.write_text("\n".join(lines) + "\n")
 

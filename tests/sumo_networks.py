@@ -1,0 +1,80 @@
+"""Small synthetic SUMO networks for the tests, built with netconvert / netgenerate."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from sumo_lpv.sumo import binaries
+from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, netconvert, write_edges, write_nodes
+
+CURVE_RADIUS = 40.0  # m, of the middle edge of the curve network
+
+
+def _build(folder: Path, name: str, nodes, edges, extra=()) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    write_nodes(folder / f"{name}.nod.xml", nodes)
+    write_edges(folder / f"{name}.edg.xml", edges)
+    inputs = {"node-files": f"{name}.nod.xml", "edge-files": f"{name}.edg.xml"}
+    if (folder / f"{name}.tll.xml").exists():
+        inputs["tllogic-files"] = f"{name}.tll.xml"
+    return netconvert(folder, f"{name}.net.xml", inputs,
+                      ["--no-turnarounds", "true", "--offset.disable-normalization", "true",
+                       *extra])
+
+
+def straight(folder: Path) -> Path:
+    """A straight two-lane road, 500 m, in two edges A->B->C, 13.89 m/s."""
+    nodes = [Node("A", 0, 0, "priority"), Node("B", 250, 0, "priority"),
+             Node("C", 500, 0, "priority")]
+    edges = [Edge("AB", "A", "B", 2, 13.89), Edge("BC", "B", "C", 2, 13.89)]
+    return _build(folder, "straight", nodes, edges)
+
+
+def curve(folder: Path) -> Path:
+    """60 m straight, a 90 deg left arc of radius CURVE_RADIUS (one edge), 60 m straight."""
+    r = CURVE_RADIUS
+    arc = tuple((60 + r * math.sin(t), r - r * math.cos(t))
+                for t in [i * (math.pi / 2) / 40 for i in range(41)])
+    nodes = [Node("A", 0, 0, "priority"), Node("B", 60, 0, "priority"),
+             Node("C", 60 + r, r, "priority"), Node("D", 60 + r, r + 60, "priority")]
+    edges = [Edge("AB", "A", "B", 1, 8.33), Edge("BC", "B", "C", 1, 8.33, shape=arc),
+             Edge("CD", "C", "D", 1, 8.33)]
+    return _build(folder, "curve", nodes, edges)
+
+
+def ring(folder: Path) -> Path:
+    """A one-lane ring of radius 50 m in two half circles."""
+    r = 50.0
+
+    def half(t0):
+        return tuple((r * math.cos(t0 + t), r * math.sin(t0 + t))
+                     for t in [i * math.pi / 30 for i in range(31)])
+
+    nodes = [Node("E", r, 0, "priority"), Node("W", -r, 0, "priority")]
+    edges = [Edge("north", "E", "W", 1, 8.33, shape=half(0.0)),
+             Edge("south", "W", "E", 1, 8.33, shape=half(math.pi))]
+    return _build(folder, "ring", nodes, edges)
+
+
+def signalled(folder: Path, red_s: int = 45, green_s: int = 60) -> Path:
+    """A straight one-lane road with a traffic light at B (red for ``red_s`` s first)."""
+    nodes = [Node("A", 0, 0, "priority"), Node("B", 150, 0, "traffic_light"),
+             Node("C", 300, 0, "priority")]
+    edges = [Edge("AB", "A", "B", 1, 13.89), Edge("BC", "B", "C", 1, 13.89)]
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "signalled.tll.xml").write_text(
+        '<tlLogics>\n<tlLogic id="B" type="static" programID="test" offset="0">\n'
+        f'  <phase duration="{red_s}" state="r"/>\n  <phase duration="{green_s}" state="G"/>\n'
+        '  <phase duration="3" state="y"/>\n</tlLogic>\n</tlLogics>\n')
+    return _build(folder, "signalled", nodes, edges)
+
+
+def grid3(folder: Path) -> Path:
+    """netgenerate's 3 x 3 grid, 150 m blocks, 2 lanes, traffic lights at every junction."""
+    folder.mkdir(parents=True, exist_ok=True)
+    binaries.run("netgenerate", "--grid", "--grid.number", "3", "--grid.length", "150",
+                 "--default.lanenumber", "2", "--default.speed", "13.89",
+                 "--default-junction-type", "traffic_light", "--no-turnarounds", "true",
+                 "--tls.cycle.time", "60", "-o", "grid3.net.xml", cwd=folder)
+    return folder / "grid3.net.xml"
