@@ -30,6 +30,7 @@ from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleState
 
 EGO_TYPE = "sumo_lpv_ego"
 COMPLETION_DISTANCE = 2.0  # m from the end of the route, standing
+LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
 MAX_CURVATURE_SHARE = 0.7  # of the curvature at full steering, for the reference path
 
 
@@ -49,6 +50,7 @@ class _Counters:
     off_lane_steps: int = 0
     vehicles: list[int] = field(default_factory=list)
     seen_collisions: set = field(default_factory=set)
+    collision_events: list[dict] = field(default_factory=list)
 
 
 def resolve_route(scenario: Scenario, net) -> list[str]:
@@ -86,7 +88,8 @@ def sumo_args(scenario: Scenario, routes: list[Path]) -> list[str]:
     args = ["-n", str(scenario.network), "--step-length", str(scenario.sumo.step_length),
             "--seed", str(scenario.seed), "--time-to-teleport", "-1",
             "--collision.action", scenario.sumo.collision_action,
-            "--collision.check-junctions", "true", "--no-step-log", "true",
+            "--collision.check-junctions", "true", "--collision.mingap-factor", "0",
+            "--no-step-log", "true",
             "--no-warnings", "true", "--begin", "0"]
     if routes:
         args += ["-r", ",".join(str(r) for r in routes)]
@@ -156,10 +159,11 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
         planner = LocalPlanner(path, planner_limits(scenario), SteadySlip.of(params),
                                controller.sample_time_s, s0=s_ego)
         previous_tls = None
+        change_side = 0
         inner_log = scenario.output.log_rate == "inner"
         start_time = sim_time
         while sim_time < scenario.duration:
-            sur = backend.surroundings(ego, scenario.planner.horizon)
+            sur = backend.surroundings(ego, scenario.planner.horizon, change_side)
             tls = sur.next_tls
             light_distance = float("inf")
             if tls is not None:
@@ -169,6 +173,8 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
                 light_distance = tls.distance if line is None else line - s_ego - front
             traffic = Traffic(
                 leader_gap=sur.leader_gap, leader_speed=sur.leader_speed,
+                side_gap=sur.side_gap, side_speed=sur.side_speed,
+                yield_distance=sur.yield_distance,
                 light_distance=light_distance,
                 light_state=tls.state if tls else "", light_id=tls.tls_id if tls else "",
             )
@@ -190,13 +196,14 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
                 writer.write(row)
                 log.append(row)
             s_ego = path.project(plant.state.x, plant.state.y, s_ego)
+            change_side = _change_side(path, s_ego, sur.edge, sur.lane_index)
             edge, lane = path.label(s_ego)
             st = plant.state
             backend.place(ego, st.x, st.y, st.yaw, st.speed, edge, lane)
             backend.step()
             sim_time = backend.time()
             counters.vehicles.append(backend.vehicle_count())
-            _count_events(backend, ego, counters)
+            _count_events(backend, ego, counters, sim_time)
             teleported = backend.teleported()
             counters.teleports += len(teleported)
             if ego in teleported:
@@ -241,6 +248,16 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None,
     return RunResult(summary, out_dir)
 
 
+def _change_side(path: ReferencePath, s_ego: float, edge: str, lane: int) -> int:
+    """+1 / -1 when the path leads to the left / right of SUMO's current ``lane`` of
+    ``edge`` within the look-ahead (a lane change is coming or under way), else 0."""
+    for ahead in (0.0, LANE_CHANGE_LOOK_AHEAD):
+        ahead_edge, ahead_lane = path.label(s_ego + ahead)
+        if ahead_edge == edge and ahead_lane != lane:
+            return 1 if ahead_lane > lane else -1
+    return 0
+
+
 def _row(t, st, force, steer, ref, sur, tls) -> tuple:
     x_e, y_e, yaw_e = body_frame_errors(st.x, st.y, st.yaw, ref)
     return (t, st.x, st.y, st.yaw, st.speed, st.slip, st.yaw_rate, force, steer, ref.x, ref.y,
@@ -248,9 +265,13 @@ def _row(t, st, force, steer, ref, sur, tls) -> tuple:
             sur.leader_id, sur.leader_gap, tls.state if tls else "")
 
 
-def _count_events(backend, ego: str, counters: _Counters) -> None:
-    current = {pair for pair in backend.collisions() if ego in pair}
-    counters.collisions += len(current - counters.seen_collisions)
+def _count_events(backend, ego: str, counters: _Counters, sim_time: float) -> None:
+    """Count each new collision involving the ego once (a touch lasts several steps)."""
+    current = {c for c in backend.collisions() if ego in c[:2]}
+    for collider, victim, kind, lane in current - counters.seen_collisions:
+        counters.collisions += 1
+        counters.collision_events.append({"time_s": sim_time, "collider": collider,
+                                          "victim": victim, "type": kind, "lane": lane})
     counters.seen_collisions = current
 
 
@@ -289,6 +310,7 @@ def _summary(scenario, log, counters, controller, status, completed, ego_removed
         "max_abs_lat_m": float(np.abs(e_lat).max()) if len(e_lat) else None,
         "max_abs_speed_err_mps": float(np.abs(e_v).max()) if len(e_v) else None,
         "collisions": counters.collisions,
+        "collision_events": counters.collision_events,
         "red_light_violations": counters.red_light_violations,
         "teleports": counters.teleports,
         "ego_removed": ego_removed,

@@ -32,6 +32,9 @@ class Traffic:
     light_distance: float = float("inf")  # m, ego front bumper to the next stop line
     light_state: str = ""  # SUMO link state of that light: r, y, G, g, ...
     light_id: str = ""
+    side_gap: float = float("inf")  # m, to the leader on the lane the path changes to
+    side_speed: float = 0.0  # m/s
+    yield_distance: float = float("inf")  # m, front bumper to a conflict it must yield at
 
 
 @dataclass(frozen=True)
@@ -89,13 +92,20 @@ class LocalPlanner:
                 stops.append(line)
             else:
                 self._stop_for_light = ""
-        # leader: reach its speed at gap min_gap + T v_leader; a standing leader is a stop
-        target = float("inf")
-        if traffic.leader_gap < float("inf"):
-            target = (s_ego + traffic.leader_gap - lim.min_gap
-                      - lim.time_headway * traffic.leader_speed)
-            if traffic.leader_speed < 0.1:
-                stops.append(s_ego + traffic.leader_gap - lim.min_gap)
+        # a junction conflict where a priority foe comes: wait before it if braking can
+        if traffic.yield_distance < float("inf"):
+            line = s_ego + traffic.yield_distance - lim.stop_line_margin
+            if self.v * self.v <= 2.0 * lim.emergency_decel * max(line - self.s, 1e-3):
+                stops.append(line)
+        # leaders (ahead, and on the lane changed to, so the change merges behind them):
+        # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
+        followed = []
+        for gap, speed in ((traffic.leader_gap, traffic.leader_speed),
+                           (traffic.side_gap, traffic.side_speed)):
+            if gap < float("inf"):
+                followed.append((s_ego + gap - lim.min_gap - lim.time_headway * speed, speed))
+                if speed < 0.1:
+                    stops.append(s_ego + gap - lim.min_gap)
         self.stop_at = min(stops)
         lo = np.searchsorted(self._s_grid, self.s) - 1
         hi = np.searchsorted(self._s_grid, self.s + lim.horizon) + 1
@@ -103,8 +113,8 @@ class LocalPlanner:
         cap = self._cap[max(lo, 0):hi].copy()
         cap[grid >= self.stop_at] = 0.0
         decel = 0.8 * lim.speed.max_decel
-        if target < float("inf"):
-            follow2 = traffic.leader_speed**2 + 2.0 * decel * (target - grid)
+        for target, speed in followed:
+            follow2 = speed**2 + 2.0 * decel * (target - grid)
             cap = np.minimum(cap, np.sqrt(np.maximum(follow2, 0.0)))
         v2 = cap * cap
         ds = np.diff(grid)

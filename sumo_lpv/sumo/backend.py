@@ -22,6 +22,11 @@ from sumo_lpv.sumo.conventions import (
 SPEED_MODE_EXTERNAL = 32  # SUMO checks nothing; the controller owns the speed
 LANE_CHANGE_MODE_OFF = 0
 KEEP_ROUTE_EXACT = 3  # map onto the route, but keep the exact x, y (bits 1 and 2)
+NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0)
+NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
+NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
+FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
+YIELD_WINDOW = 4.0  # s: a priority foe arriving within this is waited for
 
 
 @dataclass(frozen=True)
@@ -43,6 +48,10 @@ class Surroundings:
     leader_gap: float  # m, ego front bumper to leader rear bumper
     leader_speed: float  # m/s
     next_tls: TlsAhead | None
+    side_gap: float = float("inf")  # m, to the leader on the lane the ego changes to
+    side_speed: float = 0.0  # m/s
+    yield_distance: float = float("inf")  # m, front bumper to the conflict point of a
+    # priority foe that arrives there within YIELD_WINDOW
 
 
 class SumoBackend(Protocol):
@@ -59,8 +68,9 @@ class SumoBackend(Protocol):
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None: ...
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]: ...
-    def surroundings(self, vehicle_id: str, look_ahead: float) -> Surroundings: ...
-    def collisions(self) -> list[tuple[str, str]]: ...
+    def surroundings(self, vehicle_id: str, look_ahead: float,
+                     change_side: int = 0) -> Surroundings: ...
+    def collisions(self) -> list[tuple[str, str, str, str]]: ...
     def teleported(self) -> list[str]: ...
     def vehicle_count(self) -> int: ...
 
@@ -127,7 +137,10 @@ class ApiBackend:
         x, y = front_bumper_to_cog(fx, fy, yaw, self.offset)
         return x, y, yaw, float(v.getSpeed(vehicle_id))
 
-    def surroundings(self, vehicle_id: str, look_ahead: float) -> Surroundings:
+    def surroundings(self, vehicle_id: str, look_ahead: float,
+                     change_side: int = 0) -> Surroundings:
+        """Leader, next light and, when ``change_side`` is +1 (left) or -1 (right), the
+        nearest leader on that neighbouring lane (its gap is negative when alongside)."""
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
         leader_id, gap, leader_speed = "", float("inf"), 0.0
@@ -135,16 +148,52 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + v.getMinGap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
+        side_gap, side_speed = float("inf"), 0.0
+        if change_side:
+            side_gap, side_speed = self._target_lane_constraint(vehicle_id, change_side)
+        speed = float(v.getSpeed(vehicle_id))
+        yield_distance = min(
+            (float(ego_dist) for foe, ego_dist, foe_dist, _, _, _, _, ego_response, _
+             in v.getJunctionFoes(vehicle_id, look_ahead)
+             if ego_response and ego_dist > 0.0
+             and foe_dist / max(float(v.getSpeed(foe)), 0.5) < YIELD_WINDOW
+             and ego_dist / max(speed, 0.5) < YIELD_WINDOW + 4.0),
+            default=float("inf"),
+        )
         tls = v.getNextTLS(vehicle_id)
         ahead = TlsAhead(tls[0][0], int(tls[0][1]), float(tls[0][2]), tls[0][3]) if tls else None
         return Surroundings(
             edge=v.getRoadID(vehicle_id), lane_index=int(v.getLaneIndex(vehicle_id)),
             lateral_offset=float(v.getLateralLanePosition(vehicle_id)),
             leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed, next_tls=ahead,
+            side_gap=side_gap, side_speed=side_speed, yield_distance=yield_distance,
         )
 
-    def collisions(self) -> list[tuple[str, str]]:
-        return [(c.collider, c.victim) for c in self.api.simulation.getCollisions()]
+    def _target_lane_constraint(self, vehicle_id: str, side: int) -> tuple[float, float]:
+        """(gap, speed) of the vehicle to stay behind on the lane changed to.
+
+        Leaders there count with their gap; a follower there that is alongside or close
+        (within FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so
+        that the ego drops behind it before it changes lane.
+        """
+        v = self.api.vehicle
+        own_speed = float(v.getSpeed(vehicle_id))
+        own_length = v.getLength(vehicle_id)
+        candidates = []
+        mode = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
+        for other, dist in v.getNeighbors(vehicle_id, mode):
+            candidates.append((float(dist) + v.getMinGap(vehicle_id), float(v.getSpeed(other))))
+        for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
+            speed = float(v.getSpeed(other))
+            if dist < max(speed, 1.0) * FOLLOWER_WINDOW and speed >= own_speed - 1.0:
+                gap = float(dist) + v.getMinGap(other) - own_length - v.getLength(other)
+                candidates.append((gap, speed))
+        return min(candidates) if candidates else (float("inf"), 0.0)
+
+    def collisions(self) -> list[tuple[str, str, str, str]]:
+        """(collider, victim, kind, lane) of this step's collisions."""
+        return [(c.collider, c.victim, c.type, c.lane)
+                for c in self.api.simulation.getCollisions()]
 
     def teleported(self) -> list[str]:
         return list(self.api.simulation.getStartingTeleportIDList())

@@ -5,10 +5,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from sumo_lpv.sumo.netbuild import barcelona
+from sumo_lpv.sumo.netbuild import barcelona, circuit
 
 BUILDERS: dict[str, Callable[[Path], Path]] = {
     barcelona.NAME: barcelona.build,
+    circuit.NAME: circuit.build,
 }
 
 
