@@ -6,3 +6,10 @@ counter-clockwise from the world x axis.
 """
 
 __version__ = "0.1.0"
+
+
+def attach(api, vehicle_id, planner=None, controller=None, net_file=None):
+    """Drive ``vehicle_id`` of a running traci / libsumo simulation (see ``sumo_lpv.plugin``)."""
+    from sumo_lpv.plugin import attach as _attach
+
+    return _attach(api, vehicle_id, planner, controller, net_file)

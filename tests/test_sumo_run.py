@@ -218,3 +218,29 @@ def test_bad_input_is_one_clear_line_and_exit_code_2(case, networks, tmp_path):
     assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
     for text in expect:
         assert text in lines[0], (text, lines[0])
+
+
+def test_attach_drives_a_vehicle_of_our_own_loop(networks):
+    import libsumo
+
+    import sumo_lpv
+    from sumo_lpv.sumo.binaries import binary
+
+    libsumo.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
+                   "--no-step-log"])
+    try:
+        libsumo.route.add("mine", ["AB", "BC", "CD"])
+        libsumo.vehicle.add("veh0", "mine", depart="now")
+        libsumo.simulationStep()
+        ego = sumo_lpv.attach(libsumo, "veh0")
+        while not ego.finished and libsumo.simulation.getTime() < 120:
+            libsumo.simulationStep()
+            ego.step()
+        assert ego.finished
+        state = ego.driver.plant.state
+        libsumo.simulationStep()  # the last placement takes effect
+        x, y, yaw, _ = ego.backend.pose("veh0")
+        assert (x, y) == pytest.approx((state.x, state.y), abs=1e-6)
+        assert y > 80.0  # at the end of CD, 60 m north of the arc
+    finally:
+        libsumo.close()

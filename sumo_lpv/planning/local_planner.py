@@ -5,8 +5,9 @@ the next ``horizon`` metres of its path: the lane speed limits, a lateral-accele
 limit on curvature, the leader (safe gap and time headway), the traffic light ahead (stop
 at the stop line on red, and on amber when it can stop comfortably) and the end of the
 route. A virtual reference car then follows that envelope with acceleration and jerk
-limits (``speed_profile.advance``) at the inner rate; its pose on the path, with the
-steady-state sideslip, is the reference. Positions are arc lengths of the ego's CoG path.
+limits (``speed_profile.advance``) at the inner rate, reading the envelope as it was at
+the last update; its pose on the path, with the steady-state sideslip, is the reference.
+Positions are arc lengths of the ego's CoG path.
 """
 
 from __future__ import annotations
@@ -18,7 +19,13 @@ import numpy as np
 from sumo_lpv.planning.reference import ReferencePoint, reference_at
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.planning.slip import SteadySlip
-from sumo_lpv.planning.speed_profile import SpeedLimits, advance, preview_time, read_envelope
+from sumo_lpv.planning.speed_profile import (
+    SpeedLimits,
+    advance,
+    limit_backward,
+    preview_time,
+    read_envelope,
+)
 
 RESYNC_DISTANCE = 5.0  # m: a reference this far from the car starts again from the car
 
@@ -64,7 +71,7 @@ class LocalPlanner:
                                np.sqrt(limits.max_lateral_accel / kappa))
         self._s_grid = path.path.s
         self._stop_for_light = ""  # light we decided to stop for
-        self._envelope = (np.array([0.0, 1.0]), np.zeros(2), np.zeros(2))
+        self._target = (0.0, 0.0)  # (v_env, a_env) read at the last update
         self.stop_at = float("inf")
         self.emergency = False
 
@@ -116,26 +123,24 @@ class LocalPlanner:
         for target, speed in followed:
             follow2 = speed**2 + 2.0 * decel * (target - grid)
             cap = np.minimum(cap, np.sqrt(np.maximum(follow2, 0.0)))
-        v2 = cap * cap
-        ds = np.diff(grid)
-        for i in range(len(v2) - 2, -1, -1):  # backwards: able to slow down for what follows
-            v2[i] = min(v2[i], v2[i + 1] + 2.0 * decel * ds[i])
+        v2 = np.maximum(limit_backward(grid, cap * cap, decel), 0.0)
         envelope = np.sqrt(v2)
-        self._envelope = (grid, envelope, 0.5 * np.gradient(v2, grid) if len(grid) > 1
-                          else np.zeros_like(grid))
+        accel = 0.5 * np.gradient(v2, grid) if len(grid) > 1 else np.zeros_like(grid)
+        # the envelope as the reference car will read it for the next kinematic period
+        self._target = read_envelope(grid, envelope, accel, self.s,
+                                     self.s + self.v * preview_time(lim.speed))
         # emergency: the reference is already faster than the envelope allows here
         self.emergency = self.v > float(np.interp(self.s, grid, envelope)) + 0.5
 
     def step(self) -> ReferencePoint:
-        """Advance the reference car by one inner period; return its reference point."""
-        grid, envelope, accel = self._envelope
-        v_env, a_env = read_envelope(grid, envelope, accel, self.s,
-                                     self.s + self.v * preview_time(self.limits.speed))
+        """The reference now; then advance the reference car by one inner period."""
+        now = self.reference()
+        v_env, a_env = self._target
         decel = self.limits.emergency_decel if self.emergency else None
         self.s, self.v, self.a = advance(self.s, self.v, self.a, v_env, a_env,
                                          self.stop_at - self.s, self.limits.speed, self.dt,
                                          decel)
-        return self.reference()
+        return now
 
     def reference(self) -> ReferencePoint:
         return reference_at(self.path.path, self.s, self.v, self.a, self.slip)

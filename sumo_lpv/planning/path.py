@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -49,6 +50,11 @@ class Path:
         if not np.all(np.diff(self.s) > 0):
             raise ValueError("path arc length must increase strictly")
         self.curvature_rate = np.gradient(self.curvature, self.s)  # dkappa/ds, 1/m^2
+        # plain lists for the per-step lookups (numpy scalars are slow one at a time)
+        self._rows = list(zip(self.x.tolist(), self.y.tolist(), self.heading.tolist(),
+                              self.curvature.tolist(), self.curvature_rate.tolist(),
+                              strict=True))
+        self._s = self.s.tolist()
 
     @property
     def length(self) -> float:
@@ -83,15 +89,9 @@ class Path:
 
     def at(self, s: float) -> tuple[float, float, float, float, float]:
         """(x, y, heading, curvature, dcurvature/ds) at arc length ``s`` (clamped)."""
-        s = min(max(s, self.s[0]), self.s[-1])
-        i = int(np.searchsorted(self.s, s, side="right")) - 1
-        i = min(max(i, 0), len(self.s) - 2)
-        w = (s - self.s[i]) / (self.s[i + 1] - self.s[i])
-        return (
-            float(self.x[i] + w * (self.x[i + 1] - self.x[i])),
-            float(self.y[i] + w * (self.y[i + 1] - self.y[i])),
-            float(self.heading[i] + w * (self.heading[i + 1] - self.heading[i])),
-            float(self.curvature[i] + w * (self.curvature[i + 1] - self.curvature[i])),
-            float(self.curvature_rate[i] + w * (self.curvature_rate[i + 1]
-                                                - self.curvature_rate[i])),
-        )
+        grid = self._s
+        s = min(max(s, grid[0]), grid[-1])
+        i = min(max(bisect.bisect_right(grid, s) - 1, 0), len(grid) - 2)
+        w = (s - grid[i]) / (grid[i + 1] - grid[i])
+        a, b = self._rows[i], self._rows[i + 1]
+        return tuple(p + w * (q - p) for p, q in zip(a, b, strict=True))

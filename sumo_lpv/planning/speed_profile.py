@@ -36,12 +36,20 @@ def speed_envelope(s: np.ndarray, cap: np.ndarray, accel: float, decel: float,
     """
     v2 = np.array(cap, dtype=float) ** 2
     v2[-1] = min(v2[-1], v_end**2)
-    ds = np.diff(s)
-    for i in range(len(v2) - 2, -1, -1):
-        v2[i] = min(v2[i], v2[i + 1] + 2.0 * decel * ds[i])
-    for i in range(1, len(v2)):
-        v2[i] = min(v2[i], v2[i - 1] + 2.0 * accel * ds[i - 1])
-    return np.sqrt(v2)
+    return np.sqrt(limit_forward(s, limit_backward(s, v2, decel), accel))
+
+
+def limit_backward(s: np.ndarray, v2: np.ndarray, decel: float) -> np.ndarray:
+    """v^2 lowered so that every point can slow down with ``decel`` for all that follows:
+    v2_i = min over j >= i of (v2_j + 2 decel (s_j - s_i)), a reversed running minimum."""
+    shifted = v2 + 2.0 * decel * s
+    return np.minimum.accumulate(shifted[::-1])[::-1] - 2.0 * decel * s
+
+
+def limit_forward(s: np.ndarray, v2: np.ndarray, accel: float) -> np.ndarray:
+    """v^2 lowered so that no point needs more than ``accel`` to reach from the one before."""
+    shifted = v2 - 2.0 * accel * s
+    return np.minimum.accumulate(shifted) + 2.0 * accel * s
 
 
 STOP_ENGAGE = 0.25

@@ -78,13 +78,15 @@ class SumoBackend(Protocol):
 class ApiBackend:
     """libsumo or traci: both expose the same TraCI functions."""
 
-    def __init__(self, module: str = "libsumo", gui: bool = False,
-                 cog_to_front: float = 0.0) -> None:
-        if module not in ("libsumo", "traci"):
-            raise ValueError("module must be 'libsumo' or 'traci'")
-        if gui and module != "traci":
-            raise ValueError("sumo-gui needs the traci backend")
-        self.api = importlib.import_module(module)
+    def __init__(self, module="libsumo", gui: bool = False, cog_to_front: float = 0.0) -> None:
+        """``module`` is "libsumo", "traci", or an already imported (and started) one."""
+        if isinstance(module, str):
+            if module not in ("libsumo", "traci"):
+                raise ValueError("module must be 'libsumo' or 'traci'")
+            if gui and module != "traci":
+                raise ValueError("sumo-gui needs the traci backend")
+            module = importlib.import_module(module)
+        self.api = module
         self.gui = gui
         self.offset = cog_to_front
 
@@ -100,6 +102,15 @@ class ApiBackend:
 
     def time(self) -> float:
         return float(self.api.simulation.getTime())
+
+    def step_length(self) -> float:
+        return float(self.api.simulation.getDeltaT())
+
+    def network_file(self) -> str:
+        return self.api.simulation.getOption("net-file")
+
+    def route(self, vehicle_id: str) -> list[str]:
+        return list(self.api.vehicle.getRoute(vehicle_id))
 
     def add_vehicle_type(self, type_id: str, length: float, width: float,
                          min_gap: float) -> None:
