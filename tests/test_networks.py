@@ -35,6 +35,19 @@ def test_build_script_reproduces_the_committed_files(tmp_path):
         assert (tmp_path / name).read_bytes() == (BARCELONA / name).read_bytes(), name
 
 
+def test_paper_circuit_rebuilds_and_closes(tmp_path):
+    build("paper_circuit", tmp_path)
+    committed = ROOT / "networks" / "paper_circuit"
+    for suffix in (".nod.xml", ".edg.xml", ".net.xml"):
+        name = f"paper_circuit{suffix}"
+        assert (tmp_path / name).read_bytes() == (committed / name).read_bytes(), name
+    from sumo_lpv.planning.synthetic import paper_circuit
+
+    path = paper_circuit()
+    assert math.hypot(path.x[-1] - path.x[0], path.y[-1] - path.y[0]) < 0.02
+    assert path.heading[-1] - path.heading[0] == pytest.approx(2 * math.pi, abs=1e-9)
+
+
 def test_block_pitch_and_size(net):
     xs = sorted({round(n.getCoord()[0], 2) for n in net.getNodes() if n.getID().startswith("g")})
     ys = sorted({round(n.getCoord()[1], 2) for n in net.getNodes() if n.getID().startswith("g")})

@@ -241,6 +241,35 @@ def test_attach_drives_a_vehicle_of_our_own_loop(networks):
         libsumo.simulationStep()  # the last placement takes effect
         x, y, yaw, _ = ego.backend.pose("veh0")
         assert (x, y) == pytest.approx((state.x, state.y), abs=1e-6)
+        assert yaw == pytest.approx(state.yaw, abs=1e-9)
         assert y > 80.0  # at the end of CD, 60 m north of the arc
     finally:
         libsumo.close()
+
+
+def test_traci_backend_runs_the_same_ego(networks, tmp_path):
+    libsumo_run, _ = run(networks["signalled"], tmp_path / "lib", density=0.0, duration=60.0,
+                         ego={"route": ["AB", "BC"]})
+    traci_run, _ = run(networks["signalled"], tmp_path / "traci", density=0.0, duration=60.0,
+                       ego={"route": ["AB", "BC"]}, sumo={"backend": "traci"})
+    assert traci_run["status"] == libsumo_run["status"]
+    assert (tmp_path / "traci" / "trajectory.csv").read_bytes() == \
+        (tmp_path / "lib" / "trajectory.csv").read_bytes()
+
+
+def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
+    folder = networks["grid3"].parent
+    (folder / "flow.rou.xml").write_text(
+        '<routes>\n<flow id="f" begin="0" end="300" period="6" from="A0B0" to="C2C1"/>\n'
+        '</routes>\n')
+    (folder / "grid3.sumocfg").write_text(
+        '<configuration>\n<input>\n<net-file value="grid3.net.xml"/>\n'
+        '<route-files value="flow.rou.xml"/>\n</input>\n</configuration>\n')
+    done = cli("run", str(folder / "grid3.sumocfg"), "--ego-from", "A0B0", "--ego-to", "C2C1",
+               "--duration", "200", "--out", str(tmp_path / "out"), "--quiet", "--no-plots")
+    assert done.returncode == 0, done.stderr
+    import json
+
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["route_completed"] and summary["collisions"] == 0
+    assert summary["mean_vehicles"] > 2  # the flow of the user's own route file
