@@ -1,4 +1,5 @@
-"""Command line: ``sumo-lpv run``, ``plot``, ``synthesize``, ``circuit``, ``networks build``.
+"""Command line: ``sumo-lpv run``, ``batch``, ``report``, ``plot``, ``synthesize``,
+``circuit``, ``networks build``.
 
 Errors in the user's input end the program with one line on stderr and exit code 2.
 """
@@ -201,6 +202,35 @@ class _ProgressBar:
         self._bar.close()
 
 
+def cmd_batch(args: argparse.Namespace) -> int:
+    from sumo_lpv.batch.runner import run_study
+    from sumo_lpv.batch.study import load_study
+    from sumo_lpv.config import ConfigError
+
+    try:
+        study = load_study(Path(args.study))
+    except ConfigError as exc:
+        raise UsageError(str(exc)) from None
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"{args.study}: option '--workers' must be >= 1, got {args.workers}")
+    out = Path(args.out) if args.out else Path("runs") / study.name
+    rows = run_study(study, out, args.workers, args.scheduler or "", progress=not args.quiet)
+    failed = sum(row["status"] != "ok" for row in rows)
+    print(f"{len(rows)} runs, {failed} failed -> {out / 'results.csv'}")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from sumo_lpv.batch.report import write_report
+
+    study_dir = Path(args.study_dir)
+    if not (study_dir / "results.csv").is_file():
+        raise UsageError(f"{study_dir}: no results.csv (expected a study folder)")
+    for path in write_report(study_dir):
+        print(path)
+    return 0
+
+
 def cmd_plot(args: argparse.Namespace) -> int:
     from sumo_lpv.plots import plot_run
 
@@ -242,6 +272,16 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.add_argument("--no-plots", action="store_true", help="do not draw plots/")
     run.set_defaults(func=cmd_run)
+    batch = sub.add_parser("batch", help="run a study: the product of its [vary] values")
+    batch.add_argument("study", help="study .toml")
+    batch.add_argument("--workers", type=int, help="local worker processes (default: cores)")
+    batch.add_argument("--scheduler", help="Dask scheduler address, e.g. tcp://host:8786")
+    batch.add_argument("--out", help="study folder (default runs/<study name>)")
+    batch.add_argument("--quiet", action="store_true", help="no progress bar")
+    batch.set_defaults(func=cmd_batch)
+    report = sub.add_parser("report", help="aggregate a study folder into tables and plots")
+    report.add_argument("study_dir")
+    report.set_defaults(func=cmd_report)
     plot = sub.add_parser("plot", help="redraw the plots of a run directory")
     plot.add_argument("run_dir")
     plot.set_defaults(func=cmd_plot)

@@ -149,6 +149,9 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     except KeyboardInterrupt:
         status = "interrupted"
         raise
+    except Exception:
+        status = "failed"
+        raise
     finally:
         writer.close()
         with contextlib.suppress(Exception):  # closing a SUMO that already failed

@@ -1,0 +1,1 @@
+"""Batch studies: the cartesian product of scenario values, run locally or on Dask."""

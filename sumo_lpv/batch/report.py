@@ -1,0 +1,93 @@
+"""``sumo-lpv report STUDY_DIR``: mean and 95 % interval over seeds per group, as CSV,
+Markdown and plots of the main metrics against density."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+METRICS = (
+    ("rmse_lat_m", "lateral RMSE [m]"),
+    ("max_abs_lat_m", "max abs lateral error [m]"),
+    ("rmse_speed_mps", "speed RMSE [m/s]"),
+    ("rmse_yaw_rate_radps", "yaw-rate RMSE [rad/s]"),
+    ("mean_speed_mps", "mean speed [m/s]"),
+    ("time_to_complete_s", "time to complete [s]"),
+    ("route_completed", "route completed [share]"),
+    ("collisions", "collisions"),
+    ("red_light_violations", "red-light violations"),
+    ("mean_vehicles", "vehicles in the network"),
+)
+GROUP_KEYS = ("controller", "density")
+
+
+def aggregate(results: pd.DataFrame) -> pd.DataFrame:
+    """Per (controller, density) present: runs, failed runs, and mean / 95 % CI half-width."""
+    ok = results[results["status"] == "ok"]
+    groups = [k for k in GROUP_KEYS if k in results.columns]
+    rows = []
+    for key, frame in ok.groupby(groups, sort=True):
+        key = key if isinstance(key, tuple) else (key,)
+        row = dict(zip(groups, key, strict=True))
+        row["runs"] = len(frame)
+        for metric, _ in METRICS:
+            values = pd.to_numeric(frame[metric], errors="coerce").dropna().astype(float)
+            n = len(values)
+            row[metric] = float(values.mean()) if n else np.nan
+            half = stats.t.ppf(0.975, n - 1) * values.std(ddof=1) / np.sqrt(n) if n > 1 else np.nan
+            row[f"{metric}_ci95"] = float(half)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def markdown(table: pd.DataFrame) -> str:
+    """The aggregate as a Markdown table: mean +- 95 % half-width."""
+    keys = [k for k in ("controller", "density") if k in table.columns]
+    header = keys + ["runs"] + [label for _, label in METRICS]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for _, row in table.iterrows():
+        cells = [str(row[k]) for k in keys] + [str(int(row["runs"]))]
+        for metric, _ in METRICS:
+            mean, half = row[metric], row[f"{metric}_ci95"]
+            cells.append("-" if pd.isna(mean) else
+                         f"{mean:.4g}" + ("" if pd.isna(half) else f" ± {half:.2g}"))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_report(study_dir: Path) -> list[Path]:
+    """report.csv, report.md and plots/*.png of a study folder; returns the files."""
+    study_dir = Path(study_dir)
+    results = pd.read_csv(study_dir / "results.csv")
+    table = aggregate(results)
+    written = [study_dir / "report.csv", study_dir / "report.md"]
+    table.to_csv(written[0], index=False)
+    written[1].write_text(f"# Study report: {study_dir.name}\n\nMean ± 95 % interval over "
+                          f"the runs of each group ({len(results)} runs, "
+                          f"{int((results['status'] != 'ok').sum())} failed).\n\n"
+                          + markdown(table))
+    if "density" in table.columns:
+        plots = study_dir / "plots"
+        plots.mkdir(exist_ok=True)
+        for metric, label in METRICS:
+            fig, ax = plt.subplots(figsize=(6, 4))
+            for controller, frame in table.groupby("controller"):
+                frame = frame.sort_values("density")
+                ax.errorbar(frame["density"], frame[metric], yerr=frame[f"{metric}_ci95"],
+                            marker="o", capsize=3, label=str(controller))
+            ax.set(xlabel="density [vehicles / h / km of lane]", ylabel=label,
+                   title=f"{label} against density")
+            ax.legend()
+            fig.tight_layout()
+            path = plots / f"{metric}.png"
+            fig.savefig(path, dpi=100)
+            plt.close(fig)
+            written.append(path)
+    return written
