@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-CONTROLLERS = ("lpv",)
+CONTROLLERS = ("lpv", "pure-pursuit", "stanley", "lqr", "sumo")  # control.registry.NAMES
 LOG_RATES = ("outer", "inner")
 
 
@@ -179,8 +179,20 @@ def _validate(s: Scenario, source: str) -> None:
 
 
 def scenario_from_dict(data: dict, source: str, base: Path) -> Scenario:
-    """Build and validate a Scenario; relative paths are relative to ``base``."""
+    """Build and validate a Scenario; relative paths are relative to ``base``.
+
+    When ``network`` is a network folder with a ``scenario.toml``, that file's values are
+    the defaults under ``data``.
+    """
     data = dict(data)
+    if isinstance(data.get("network"), str):
+        folder = _resolve(base, Path(data["network"]))
+        defaults = folder / "scenario.toml"
+        if folder.is_dir() and defaults.is_file():
+            inherited = read_toml(defaults)
+            inherited.pop("network", None)
+            inherited.pop("name", None)
+            data = merge(inherited, data)
     tables = {}
     for name in _TABLES:
         table = data.pop(name, {})
@@ -264,11 +276,11 @@ def load_scenario(target: Path, overrides: dict | None = None) -> Scenario:
         raise ConfigError(f"{target}: no such file or folder (expected a network folder, a "
                           f"scenario .toml, a .net.xml or a .sumocfg)")
     if target.is_dir():
-        net = find_network(target, source)
         defaults = target / "scenario.toml"
-        data = read_toml(defaults) if defaults.exists() else {}
         source = str(defaults) if defaults.exists() else source
-        data = merge({**data, "network": str(net.resolve())}, overrides)
+        data = merge({"network": str(target.resolve())}, overrides)
+        if defaults.exists():
+            data.setdefault("name", read_toml(defaults).get("name", ""))
         return scenario_from_dict(data, source, target.resolve())
     if target.suffix == ".toml":
         return scenario_from_dict(merge(read_toml(target), overrides), source,

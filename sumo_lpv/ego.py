@@ -83,6 +83,7 @@ class EgoDriver:
     def start(self) -> None:
         """Take control of the (inserted) vehicle where SUMO put it, standing."""
         self.backend.take_control(self.vehicle_id)
+        self.controller.follow(self.path.path)
         x, y, _, _ = self.backend.pose(self.vehicle_id)
         self.s = self.path.project(x, y, 0.0, window=50.0)
         px, py, heading, _, _ = self.path.path.at(self.s)
@@ -159,3 +160,56 @@ def _row(t, st, force, steer, ref, sur, tls) -> tuple:
     return (t, st.x, st.y, st.yaw, st.speed, st.slip, st.yaw_rate, force, steer, ref.x, ref.y,
             ref.yaw, ref.speed, ref.yaw_rate, x_e, y_e, yaw_e, sur.edge, sur.lane_index,
             sur.leader_id, sur.leader_gap, tls.state if tls else "")
+
+
+class SumoDrivenEgo:
+    """The baseline "sumo": SUMO's own driver model drives the ego on the same route (no
+    plant, no moveToXY); the planner runs alongside, so the same references and errors are
+    logged. Force and steering are not known (logged empty)."""
+
+    def __init__(self, backend, vehicle_id: str, path: ReferencePath, params: VehicleParams,
+                 planner: PlannerConfig, body: BodyGeometry | None = None) -> None:
+        self.backend = backend
+        self.vehicle_id = vehicle_id
+        self.path = path
+        self.params = params
+        self.planner_config = planner
+        self.front = (body or BodyGeometry()).cog_to_front(params)
+        self.planner: LocalPlanner | None = None
+        self.s = 0.0
+        self.speed = 0.0
+        self._yaw = None
+        self._sur = None
+
+    @property
+    def finished(self) -> bool:
+        return self.planner is not None and self.s >= self.path.length - COMPLETION_DISTANCE \
+            and self.speed < 0.05
+
+    def step(self, sim_time: float, dt: float) -> StepRecord:
+        x, y, yaw, speed = self.backend.pose(self.vehicle_id)
+        if self.planner is None:
+            self.s = self.path.project(x, y, 0.0, window=50.0)
+            self.planner = LocalPlanner(self.path, planner_limits(self.planner_config),
+                                        SteadySlip.of(self.params), dt / 10, s0=self.s)
+        previous = self.s
+        self.s = self.path.project(x, y, self.s)
+        yaw_rate = 0.0 if self._yaw is None else math.remainder(yaw - self._yaw, 2 * math.pi) / dt
+        self._yaw = yaw
+        self.speed = speed
+        sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon)
+        tls = sur.next_tls
+        self.planner.update(self.s, speed, Traffic(
+            leader_gap=sur.leader_gap, leader_speed=sur.leader_speed,
+            light_distance=tls.distance if tls else float("inf"),
+            light_state=tls.state if tls else "", light_id=tls.tls_id if tls else ""))
+        ref = self.planner.step()
+        for _ in range(9):
+            self.planner.step()
+        state = VehicleState(x, y, yaw, speed, 0.0, yaw_rate)
+        row = _row(sim_time, state, float("nan"), float("nan"), ref, sur, tls)
+        passed_red = self._sur is not None and _passed(self._sur.next_tls, tls) \
+            and self._sur.next_tls.state in "rR" and self._sur.next_tls.distance < 15.0
+        self._sur = sur
+        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
+        return StepRecord([row], max(self.s - previous, 0.0), passed_red, off_lane)

@@ -17,12 +17,14 @@ from pathlib import Path
 import numpy as np
 
 from sumo_lpv.config import Scenario, scenario_to_dict
-from sumo_lpv.control.cascade import LPVCascade
-from sumo_lpv.ego import EgoDriver, reference_path
+from sumo_lpv.control.registry import make_controller
+from sumo_lpv.ego import EgoDriver, SumoDrivenEgo, reference_path
+from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
+SUMO_ARRIVAL_DISTANCE = 15.0  # m: a SUMO-driven ego gone this close to the end arrived
 
 
 @dataclass
@@ -89,8 +91,9 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     resolved["ego"].update(route=route, via=[], **{"from": "", "to": ""})
     write_toml(out_dir / "config.toml", resolved)
 
-    controller = LPVCascade()
-    params, body = controller.params, BodyGeometry()
+    sumo_driven = scenario.controller == "sumo"
+    controller = None if sumo_driven else make_controller(scenario.controller)
+    params, body = load_design().settings.vehicle, BodyGeometry()
     path = reference_path(net, route, params, scenario.planner)
     routes = list(scenario.routes)
     if scenario.sumocfg is None:
@@ -100,8 +103,11 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     backend = backend or ApiBackend(scenario.sumo.backend, scenario.sumo.gui,
                                     body.cog_to_front(params))
     ego_id = scenario.ego.vehicle_id
-    ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
-                    log_inner=scenario.output.log_rate == "inner")
+    if sumo_driven:
+        ego = SumoDrivenEgo(backend, ego_id, path, params, scenario.planner, body)
+    else:
+        ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
+                        log_inner=scenario.output.log_rate == "inner")
     writer = TrajectoryWriter(out_dir / "trajectory.csv")
     counters = _Counters()
     log: list[tuple] = []
@@ -139,7 +145,9 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
             if progress is not None:
                 progress(sim_time, scenario.duration)
             if not backend.has_vehicle(ego_id):
-                status = "ego_removed"
+                # SUMO removes a vehicle it drives itself when it arrives
+                arrived = sumo_driven and ego.s >= path.length - SUMO_ARRIVAL_DISTANCE
+                status = "completed" if arrived else "ego_removed"
                 break
             if ego.finished:
                 status = "completed"
@@ -191,6 +199,10 @@ def _summary(scenario, log, counters, controller, status, ego_teleported, distan
     e_v = column(4) - column(12) if log else np.zeros(0)
     e_w = column(6) - column(13) if log else np.zeros(0)
     e_lat = column(15) if log else np.zeros(0)
+    jerk = np.zeros(0)
+    if len(log) > 2:  # jerk of the driven speed, from the logged rows
+        t, v = column(0), column(4)
+        jerk = np.diff(np.diff(v) / np.diff(t)) / np.diff(t)[1:]
     completed = status == "completed"
     return {
         "controller": scenario.controller,
@@ -217,8 +229,10 @@ def _summary(scenario, log, counters, controller, status, ego_teleported, distan
         "ego_removed": status == "ego_removed",
         "ego_teleported": ego_teleported,
         "off_lane_steps": counters.off_lane_steps,
-        "saturated_steps": controller.saturation_count,
-        "scheduling_clamped_steps": controller.scheduling_clamped_count,
+        "saturated_steps": controller.saturation_count if controller else None,
+        "scheduling_clamped_steps": getattr(controller, "scheduling_clamped_count", None),
         "mean_vehicles": float(np.mean(counters.vehicles)) if counters.vehicles else 0.0,
-        "design_key": controller.design.settings.key(),
+        "rms_jerk_mps3": rms(jerk),
+        "design_key": controller.design.settings.key() if hasattr(controller, "design")
+        else None,
     }

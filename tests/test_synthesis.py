@@ -127,3 +127,19 @@ def test_synthesize_json_prints_one_object(capsys):
     assert d["state"] == ["v", "alpha", "omega", "F_xR", "delta", "i_p"]
     assert d["sigma_offset"] == pytest.approx(0.5236, abs=1e-4) and d["filter_gain"] == 10.0
     assert data["verification"]["dynamic"]["passed"] is True
+
+
+def test_interior_scheduling_points_can_be_added_as_constraints():
+    """With a grid point as an extra LMI, the certificate holds there by construction."""
+    from sumo_lpv.lpv.synthesis import InteriorPoint
+
+    k = KinematicDesignSettings()
+    poly = k.polytope()
+    point = np.array([9.5, 0.7, 0.05])
+    extra = InteriorPoint(models.kinematic_A(*point), poly.weights(point))
+    result = synthesize(kinematic_vertex_As(k), models.KINEMATIC_B, np.diag(k.q),
+                        np.diag(k.r), PoleRegion(0.1, 3.0), interior=[extra])
+    K = np.tensordot(poly.weights(point), result.gains, axes=1)
+    Acl = models.kinematic_A(*point) + models.KINEMATIC_B @ K
+    H = Acl @ result.P + result.P @ Acl.T + 2 * 0.1 * result.P
+    assert np.linalg.eigvalsh(H).max() <= 1e-6 * np.linalg.eigvalsh(result.P).max()

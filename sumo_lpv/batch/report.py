@@ -18,6 +18,7 @@ METRICS = (
     ("max_abs_lat_m", "max abs lateral error [m]"),
     ("rmse_speed_mps", "speed RMSE [m/s]"),
     ("rmse_yaw_rate_radps", "yaw-rate RMSE [rad/s]"),
+    ("rms_jerk_mps3", "RMS jerk [m/s^3]"),
     ("mean_speed_mps", "mean speed [m/s]"),
     ("time_to_complete_s", "time to complete [s]"),
     ("route_completed", "route completed [share]"),

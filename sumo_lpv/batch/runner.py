@@ -19,7 +19,7 @@ SUMMARY_KEYS = (
     "time_to_complete_s", "mean_speed_mps", "rmse_speed_mps", "rmse_yaw_rate_radps",
     "rmse_lat_m", "max_abs_lat_m", "max_abs_speed_err_mps", "collisions",
     "red_light_violations", "teleports", "off_lane_steps", "saturated_steps",
-    "scheduling_clamped_steps", "mean_vehicles",
+    "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3",
 )
 TIMING_KEYS = ("wall_time_s",)
 

@@ -23,6 +23,9 @@ class Controller(Protocol):
     sample_time_s: float
     saturation_count: int
 
+    def follow(self, path) -> None:
+        """The path being tracked (``planning.Path``); geometric trackers steer from it."""
+
     def reset(self, state: VehicleState) -> None:
         """Forget all internal state and start from ``state``."""
 

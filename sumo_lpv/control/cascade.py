@@ -29,19 +29,31 @@ class LPVCascade:
 
     name = "lpv"
 
-    def __init__(self, design: Design | None = None) -> None:
+    def __init__(self, design: Design | None = None,
+                 operating_point: tuple[float, float] | None = None) -> None:
+        """``operating_point`` (v [m/s], omega [rad/s]) freezes both loops' gains at that
+        point: the fixed-gain baseline that shows what the scheduling adds."""
         design = design or load_design()
         self.design = design
         settings = design.settings
         self.params = settings.vehicle
         self.sample_time_s = settings.dynamic.sample_time_s
         self.outer_every = sample_time_ratio(settings)
-        self.kinematic = KinematicLPV(design.kinematic.schedule())
+        kin_point = dyn_point = None
+        if operating_point is not None:
+            v, omega = operating_point
+            kin_point = (v, omega, 0.0)
+            dyn_point = (v, settings.dynamic.sigma_offset)  # straight: delta = 0
+            self.name = "lqr"
+        self.kinematic = KinematicLPV(design.kinematic.schedule(), kin_point)
         self.dynamic = DynamicLPV(
             design.dynamic.schedule(), self.params, settings.dynamic.filter_gain,
-            settings.dynamic.sigma_offset, self.sample_time_s,
+            settings.dynamic.sigma_offset, self.sample_time_s, dyn_point,
         )
         self.reset(VehicleState())
+
+    def follow(self, path) -> None:
+        """The cascade needs only the reference points, not the path."""
 
     @property
     def saturation_count(self) -> int:

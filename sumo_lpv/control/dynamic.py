@@ -36,7 +36,9 @@ class DynamicLPV:
         filter_gain: float,
         sigma_offset: float,
         sample_time_s: float,
+        fixed_point: tuple[float, float] | None = None,
     ) -> None:
+        """``fixed_point`` (v, sigma) freezes gain and feedforward there (no scheduling)."""
         self.schedule = schedule
         self.params = params
         self.sigma_offset = sigma_offset
@@ -45,6 +47,9 @@ class DynamicLPV:
         self._v_min = schedule.polytope.lower[0]
         self._blend = 1.0 - math.exp(-filter_gain * sample_time_s)
         self.saturation_count = 0
+        self._fixed = None
+        if fixed_point is not None:
+            self._fixed = (schedule.flat_gain(fixed_point), self.feedforward(*fixed_point))
         self.reset()
 
     def reset(self, force: float = 0.0, steer: float = 0.0) -> None:
@@ -64,8 +69,11 @@ class DynamicLPV:
         p = self.params
         v_s = max(state.speed, self._v_min)
         sigma = self.steer + self.sigma_offset
-        k = self.schedule.flat_gain((v_s, sigma))
-        n = self.feedforward(v_s, sigma)
+        if self._fixed is None:
+            k = self.schedule.flat_gain((v_s, sigma))
+            n = self.feedforward(v_s, sigma)
+        else:
+            k, n = self._fixed
         x0, x1, x2, x3, x4, x5 = (state.speed, state.slip, state.yaw_rate, self.force,
                                   self.steer, self.integral)
         f_ref = p.mass * accel_ref

@@ -17,17 +17,23 @@ class KinematicLPV:
     gain of v_d = v_d,min is used (the paper's translation for v_d in [0, 1]).
     """
 
-    def __init__(self, schedule: GainSchedule) -> None:
+    def __init__(self, schedule: GainSchedule,
+                 fixed_point: tuple[float, float, float] | None = None) -> None:
+        """``fixed_point`` (v_d, omega, theta_e) freezes the gain there (no scheduling)."""
         self.schedule = schedule
         self._v_min = schedule.polytope.lower[0]
+        self._fixed = schedule.flat_gain(fixed_point) if fixed_point else None
 
     def feedback(
         self, state: VehicleState, reference: ReferencePoint
     ) -> tuple[float, float, float]:
         """(K_C x_C)[0], (K_C x_C)[1] and theta_e [rad]."""
         x_e, y_e, theta_e = body_frame_errors(state.x, state.y, state.yaw, reference)
-        v_d = max(reference.speed, self._v_min)
-        k = self.schedule.flat_gain((v_d, state.yaw_rate, theta_e))
+        if self._fixed is not None:
+            k = self._fixed
+        else:
+            v_d = max(reference.speed, self._v_min)
+            k = self.schedule.flat_gain((v_d, state.yaw_rate, theta_e))
         return (
             k[0] * x_e + k[1] * y_e + k[2] * theta_e,
             k[3] * x_e + k[4] * y_e + k[5] * theta_e,

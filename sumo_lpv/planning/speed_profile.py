@@ -81,7 +81,10 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     v_next = v + a * dt
     if v_next <= 0.0 or (rest < 0.01 and v_next < 0.05):  # rest rather than reverse
         v_next, a = 0.0, 0.0
-    return min(s + 0.5 * (v + v_next) * dt, s + max(rest, 0.0)), v_next, a
+    s_next = s + 0.5 * (v + v_next) * dt
+    if s_next >= s + rest:  # reached the point where it must stand
+        return s + max(rest, 0.0), 0.0, 0.0
+    return s_next, v_next, a
 
 
 def read_envelope(grid: np.ndarray, envelope: np.ndarray, accel: np.ndarray, s: float,
