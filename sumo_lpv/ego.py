@@ -106,6 +106,8 @@ class EgoDriver:
         backend, path, plant, cfg = self.backend, self.path, self.plant, self.planner_config
         sur = backend.surroundings(self.vehicle_id, cfg.horizon, self._change_side)
         tls = sur.next_tls
+        if tls is not None and path.junction_at(self.s + self.front) == tls.tls_id:
+            tls = None  # past its stop line, inside its junction: clear it, do not stop
         light_distance = float("inf")
         if tls is not None:
             # the stop line where the path enters the junction, on the path's own arc length
@@ -141,7 +143,10 @@ class EgoDriver:
 
     def _side_of_lane_change(self, edge: str, lane: int) -> int:
         """+1 / -1 when the path leads to the left / right of SUMO's current ``lane`` of
-        ``edge`` within the look-ahead (a lane change is coming or under way), else 0."""
+        ``edge`` within the look-ahead (a lane change is coming or under way), else 0.
+        Never inside junctions: parallel junction lanes are not lane changes."""
+        if edge.startswith(":"):
+            return 0
         for ahead in (0.0, LANE_CHANGE_LOOK_AHEAD):
             ahead_edge, ahead_lane = self.path.label(self.s + ahead)
             if ahead_edge == edge and ahead_lane != lane:

@@ -39,7 +39,8 @@ def aggregate(results: pd.DataFrame) -> pd.DataFrame:
         row = dict(zip(groups, key, strict=True))
         row["runs"] = len(frame)
         for metric, _ in METRICS:
-            values = pd.to_numeric(frame[metric], errors="coerce").dropna().astype(float)
+            column = frame[metric] if metric in frame else pd.Series(dtype=float)
+            values = pd.to_numeric(column, errors="coerce").dropna().astype(float)
             n = len(values)
             row[metric] = float(values.mean()) if n else np.nan
             half = stats.t.ppf(0.975, n - 1) * values.std(ddof=1) / np.sqrt(n) if n > 1 else np.nan

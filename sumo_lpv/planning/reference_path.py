@@ -60,6 +60,7 @@ class ReferencePath:
         self._edges = [edges[idx[i]] for i in nearest]
         self._lanes = [lanes[idx[i]] for i in nearest]
         marks = junctions or ("",) * len(edges)
+        self._junctions = [marks[idx[i]] for i in nearest]
         self._junction_entries = []
         previous = ""
         for k, i in enumerate(nearest):
@@ -67,6 +68,10 @@ class ReferencePath:
             if junction and junction != previous:
                 self._junction_entries.append((float(s_smooth[k]), junction))
             previous = junction
+
+    def junction_at(self, s: float) -> str:
+        """The junction the path crosses at ``s``, "" outside junctions."""
+        return self._junctions[self._index(s)]
 
     def junction_entry(self, junction: str, after: float) -> float | None:
         """Arc length where the path enters ``junction`` (its stop line) after ``after``."""
