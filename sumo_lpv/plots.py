@@ -64,17 +64,16 @@ def plot_run(run_dir: Path) -> list[Path]:
         ax.legend()
         save(fig, name)
 
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
-    axes[0].plot(t, data["err_long_m"], "k-", lw=0.8)
-    axes[0].set(ylabel="longitudinal [m]", title="Position errors (body frame)")
-    axes[1].plot(t, data["err_lat_m"], "k-", lw=0.8)
-    axes[1].set(xlabel="time [s]", ylabel="lateral [m]")
-    save(fig, "errors.png")
-
-    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
-    axes[0].plot(t, data["force_n"], "k-", lw=0.8)
-    axes[0].set(ylabel="rear force [N]", title="Control actions")
-    axes[1].plot(t, data["steer_rad"], "k-", lw=0.8)
-    axes[1].set(xlabel="time [s]", ylabel="steering [rad]")
-    save(fig, "controls.png")
+    for name, title, (top, top_label), (bottom, bottom_label) in (
+        ("errors.png", "Position errors (body frame)", ("err_long_m", "longitudinal [m]"),
+         ("err_lat_m", "lateral [m]")),
+        ("controls.png", "Control actions", ("force_n", "rear force [N]"),
+         ("steer_rad", "steering [rad]")),
+    ):
+        fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+        axes[0].plot(t, data[top], "k-", lw=0.8)
+        axes[0].set(ylabel=top_label, title=title)
+        axes[1].plot(t, data[bottom], "k-", lw=0.8)
+        axes[1].set(xlabel="time [s]", ylabel=bottom_label)
+        save(fig, name)
     return written

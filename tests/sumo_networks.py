@@ -6,21 +6,15 @@ import math
 from pathlib import Path
 
 from sumo_lpv.sumo import binaries
-from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, netconvert, write_edges, write_nodes
+from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, build_plain
 
 CURVE_RADIUS = 40.0  # m, of the middle edge of the curve network
 
 
-def _build(folder: Path, name: str, nodes, edges, extra=()) -> Path:
-    folder.mkdir(parents=True, exist_ok=True)
-    write_nodes(folder / f"{name}.nod.xml", nodes)
-    write_edges(folder / f"{name}.edg.xml", edges)
-    inputs = {"node-files": f"{name}.nod.xml", "edge-files": f"{name}.edg.xml"}
-    if (folder / f"{name}.tll.xml").exists():
-        inputs["tllogic-files"] = f"{name}.tll.xml"
-    return netconvert(folder, f"{name}.net.xml", inputs,
-                      ["--no-turnarounds", "true", "--offset.disable-normalization", "true",
-                       *extra])
+def _build(folder: Path, name: str, nodes, edges) -> Path:
+    return build_plain(folder, name, nodes, edges,
+                       ["--no-turnarounds", "true", "--offset.disable-normalization", "true"],
+                       tll=(folder / f"{name}.tll.xml").exists())
 
 
 def straight(folder: Path) -> Path:

@@ -16,21 +16,6 @@ from sumo_lpv.vehicle.model import VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
 
 
-def _project(path: Path, x: float, y: float, s_hint: float, window: float = 2.0) -> float:
-    """Arc length of the path point nearest to (x, y), searched within ``window`` m of
-    ``s_hint`` in 0.1 m steps (the car moves less than that between calls)."""
-    best_s, best_d = s_hint, float("inf")
-    s = max(float(path.s[0]), s_hint - window)
-    end = min(float(path.s[-1]), s_hint + window)
-    while s <= end:
-        px, py, *_ = path.at(s)
-        d = (px - x) ** 2 + (py - y) ** 2
-        if d < best_d:
-            best_s, best_d = s, d
-        s += 0.1
-    return best_s
-
-
 class _PathTracker:
     sample_time_s = 0.01
 
@@ -50,7 +35,7 @@ class _PathTracker:
 
     def reset(self, state: VehicleState) -> None:
         self.speed.reset()
-        self._s = _project(self.path, state.x, state.y, 0.0, 50.0) if self.path else 0.0
+        self._s = self.path.project(state.x, state.y, 0.0, 50.0) if self.path else 0.0
 
     def step(self, state: VehicleState, reference: ReferencePoint) -> Actuation:
         steer = self.steer(state) if self.path is not None else 0.0
@@ -74,7 +59,7 @@ class PurePursuit(_PathTracker):
         p = self.params
         rx = state.x - p.b * math.cos(state.yaw)
         ry = state.y - p.b * math.sin(state.yaw)
-        self._s = _project(self.path, rx, ry, self._s)
+        self._s = self.path.project(rx, ry, self._s, 3.0)
         lookahead = max(self.min_lookahead, self.gain * state.speed)
         tx, ty, *_ = self.path.at(self._s + lookahead)
         eta = wrap_angle(math.atan2(ty - ry, tx - rx) - state.yaw)
@@ -95,7 +80,7 @@ class Stanley(_PathTracker):
         p = self.params
         fx = state.x + p.a * math.cos(state.yaw)
         fy = state.y + p.a * math.sin(state.yaw)
-        self._s = _project(self.path, fx, fy, self._s)
+        self._s = self.path.project(fx, fy, self._s, 3.0)
         px, py, heading, *_ = self.path.at(self._s)
         # cross-track error, positive when the path is to the left of the front axle
         e = -math.sin(heading) * (px - fx) + math.cos(heading) * (py - fy)

@@ -95,3 +95,22 @@ class Path:
         w = (s - grid[i]) / (grid[i + 1] - grid[i])
         a, b = self._rows[i], self._rows[i + 1]
         return tuple(p + w * (q - p) for p, q in zip(a, b, strict=True))
+
+    def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
+        """Arc length of the point of the path nearest to (x, y), searched near ``s_hint``."""
+        lo = int(np.clip(nself.searchsorted(self.s, s_hint - window), 0, len(self.s) - 1))
+        hi = int(np.clip(nself.searchsorted(self.s, s_hint + window), 0, len(self.s) - 1)) + 1
+        d2 = (self.x[lo:hi] - x) ** 2 + (self.y[lo:hi] - y) ** 2
+        i = lo + int(np.argmin(d2))
+        j = min(max(i, 1), len(self.s) - 2)
+        # refine on the segment before or after the nearest sample
+        best_s, best_d = self.s[i], d2[i - lo]
+        for a in (j - 1, j):
+            ax, ay = self.x[a], self.y[a]
+            bx, by = self.x[a + 1], self.y[a + 1]
+            vx, vy = bx - ax, by - ay
+            t = min(max(((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy), 0.0), 1.0)
+            d = (ax + t * vx - x) ** 2 + (ay + t * vy - y) ** 2
+            if d < best_d:
+                best_s, best_d = self.s[a] + t * (self.s[a + 1] - self.s[a]), d
+        return float(best_s)

@@ -93,24 +93,8 @@ class ReferencePath:
         return self._edges[i], self._lanes[i]
 
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
-        """Arc length of the point of the path nearest to (x, y), searched near ``s_hint``."""
-        p = self.path
-        lo, hi = self._index(s_hint - window), self._index(s_hint + window) + 1
-        d2 = (p.x[lo:hi] - x) ** 2 + (p.y[lo:hi] - y) ** 2
-        i = lo + int(np.argmin(d2))
-        j = min(max(i, 1), len(p.s) - 2)
-        # refine on the segment before or after the nearest sample
-        best_s, best_d = p.s[i], d2[i - lo]
-        for a in (j - 1, j):
-            ax, ay = p.x[a], p.y[a]
-            bx, by = p.x[a + 1], p.y[a + 1]
-            vx, vy = bx - ax, by - ay
-            t = min(max(((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy), 0.0), 1.0)
-            d = (ax + t * vx - x) ** 2 + (ay + t * vy - y) ** 2
-            if d < best_d:
-                best_s, best_d = p.s[a] + t * (p.s[a + 1] - p.s[a]), d
-        return float(best_s)
-
+        """Arc length of the path point nearest to (x, y), searched near ``s_hint``."""
+        return self.path.project(x, y, s_hint, window)
 
 def _smooth(x, y, s, sigma, ramp):
     xs = ramp * gaussian_filter1d(x, sigma, mode="nearest") + (1 - ramp) * x

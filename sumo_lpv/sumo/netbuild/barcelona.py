@@ -18,7 +18,7 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, netconvert, write_edges, write_nodes
+from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, build_plain
 
 PITCH = 133.3  # m, junction to junction
 SIZE = 9  # junctions per side (8 blocks)
@@ -116,14 +116,11 @@ def offset(node_id: str) -> int:
 
 def build(folder: Path) -> Path:
     """Write the plain files into ``folder`` and build ``barcelona_grid.net.xml`` there."""
-    folder.mkdir(parents=True, exist_ok=True)
     nodes, edges = layout()
-    write_nodes(folder / f"{NAME}.nod.xml", nodes)
-    write_edges(folder / f"{NAME}.edg.xml", edges)
-    inputs = {"node-files": f"{NAME}.nod.xml", "edge-files": f"{NAME}.edg.xml"}
     # pass 1: netconvert's own fixed-time programs; pass 2: the same with green-wave offsets
     with tempfile.TemporaryDirectory() as tmp:
-        first = netconvert(folder, str(Path(tmp) / "pass1.net.xml"), inputs, OPTIONS)
+        first = build_plain(folder, NAME, nodes, edges, OPTIONS,
+                            output=str(Path(tmp) / "pass1.net.xml"))
         programs = ET.parse(first).getroot().findall("tlLogic")
     root = ET.Element("tlLogics")
     for program in programs:
@@ -132,5 +129,4 @@ def build(folder: Path) -> Path:
         root.append(program)
     root.text = "\n"
     ET.ElementTree(root).write(folder / f"{NAME}.tll.xml", encoding="unicode")
-    inputs["tllogic-files"] = f"{NAME}.tll.xml"
-    return netconvert(folder, f"{NAME}.net.xml", inputs, OPTIONS)
+    return build_plain(folder, NAME, nodes, edges, OPTIONS, tll=True)

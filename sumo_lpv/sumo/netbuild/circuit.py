@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from sumo_lpv.planning.synthetic import paper_circuit
-from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, netconvert, write_edges, write_nodes
+from sumo_lpv.sumo.netbuild.plainxml import Edge, Node, build_plain
 
 NAME = "paper_circuit"
 PARTS = 4
@@ -32,11 +32,7 @@ def layout() -> tuple[list[Node], list[Edge]]:
 
 
 def build(folder: Path) -> Path:
-    folder.mkdir(parents=True, exist_ok=True)
     nodes, edges = layout()
-    write_nodes(folder / f"{NAME}.nod.xml", nodes)
-    write_edges(folder / f"{NAME}.edg.xml", edges)
-    inputs = {"node-files": f"{NAME}.nod.xml", "edge-files": f"{NAME}.edg.xml"}
-    return netconvert(folder, f"{NAME}.net.xml", inputs,
-                      ["--no-turnarounds", "true", "--offset.disable-normalization", "true",
-                       "--default.lanewidth", "3.5"])
+    return build_plain(folder, NAME, nodes, edges,
+                       ["--no-turnarounds", "true", "--offset.disable-normalization", "true",
+                        "--default.lanewidth", "3.5"])

@@ -60,6 +60,19 @@ def write_edges(path: Path, edges: list[Edge]) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
+def build_plain(folder: Path, name: str, nodes: list[Node], edges: list[Edge],
+                options: list[str], tll: bool = False, output: str | None = None) -> Path:
+    """Write ``name``.nod.xml / .edg.xml into ``folder`` and netconvert them (with
+    ``name``.tll.xml when ``tll``) into ``output`` (default ``name``.net.xml)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    write_nodes(folder / f"{name}.nod.xml", nodes)
+    write_edges(folder / f"{name}.edg.xml", edges)
+    inputs = {"node-files": f"{name}.nod.xml", "edge-files": f"{name}.edg.xml"}
+    if tll:
+        inputs["tllogic-files"] = f"{name}.tll.xml"
+    return netconvert(folder, output or f"{name}.net.xml", inputs, options)
+
+
 TIMESTAMP = re.compile(r"<!-- generated on \S+ by Eclipse SUMO netconvert ")
 
 
