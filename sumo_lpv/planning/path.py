@@ -98,8 +98,8 @@ class Path:
 
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
         """Arc length of the point of the path nearest to (x, y), searched near ``s_hint``."""
-        lo = int(np.clip(nself.searchsorted(self.s, s_hint - window), 0, len(self.s) - 1))
-        hi = int(np.clip(nself.searchsorted(self.s, s_hint + window), 0, len(self.s) - 1)) + 1
+        lo = int(np.clip(np.searchsorted(self.s, s_hint - window), 0, len(self.s) - 1))
+        hi = int(np.clip(np.searchsorted(self.s, s_hint + window), 0, len(self.s) - 1)) + 1
         d2 = (self.x[lo:hi] - x) ** 2 + (self.y[lo:hi] - y) ** 2
         i = lo + int(np.argmin(d2))
         j = min(max(i, 1), len(self.s) - 2)
