@@ -55,11 +55,9 @@ def finished_summary(run_dir: Path) -> dict | None:
 IDENTITY_KEYS = ("controller", "density", "seed")  # always in a row, varied or not
 
 
-def _identity(study: Study, spec: RunSpec) -> dict:
-    from sumo_lpv.config import Scenario
-
-    defaults = {k: getattr(Scenario, k) for k in IDENTITY_KEYS}
-    return {k: spec.data.get(k, defaults[k]) for k in IDENTITY_KEYS
+def _identity(study: Study, spec: RunSpec, summary: dict) -> dict:
+    """Controller, density and seed of a run: as the run reported them, else as asked."""
+    return {k: summary.get(k, spec.data.get(k, "")) for k in IDENTITY_KEYS
             if k not in study.varied_keys}
 
 
@@ -70,7 +68,7 @@ def _columns(study: Study) -> list[str]:
 
 def _row(study: Study, spec: RunSpec, summary: dict, error: str) -> dict:
     row = {"run": spec.name, **{k: spec.varied[k] for k in study.varied_keys},
-           **_identity(study, spec)}
+           **_identity(study, spec, summary)}
     row.update({k: summary.get(k) for k in SUMMARY_KEYS})
     row["status"] = "failed" if error else "ok"
     row["run_status"] = summary.get("status", "")
