@@ -273,3 +273,24 @@ def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["route_completed"] and summary["collisions"] == 0
     assert summary["mean_vehicles"] > 2  # the flow of the user's own route file
+
+
+def test_attached_ego_runs_as_a_traci_step_listener(networks):
+    import traci
+
+    import sumo_lpv
+    from sumo_lpv.sumo.binaries import binary
+
+    traci.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
+                 "--no-step-log"])
+    try:
+        traci.route.add("mine", ["AB", "BC", "CD"])
+        traci.vehicle.add("veh0", "mine", depart="now")
+        traci.simulationStep()
+        ego = sumo_lpv.attach(traci, "veh0")
+        traci.addStepListener(ego.listener())
+        while not ego.finished and traci.simulation.getTime() < 120:
+            traci.simulationStep()
+        assert ego.finished
+    finally:
+        traci.close()

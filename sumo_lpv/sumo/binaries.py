@@ -55,9 +55,3 @@ def run(name: str, *args: str, cwd: Path | None = None) -> subprocess.CompletedP
         detail = (result.stderr or result.stdout).strip().splitlines()
         raise RuntimeError(f"{name} failed: {detail[-1] if detail else result.returncode}")
     return result
-
-
-def version() -> str:
-    """SUMO's version string, e.g. '1.28.0'."""
-    out = run("sumo", "--version").stdout.splitlines()[0]
-    return out.split("Version", 1)[1].strip().split()[0]

@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 
 LANE_CHANGE_LENGTH = 40.0  # m
-ROUTE_ERROR = "route"
 
 
 class RouteError(ValueError):
