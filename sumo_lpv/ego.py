@@ -21,7 +21,7 @@ from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleS
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
 MAX_CURVATURE_SHARE = 0.7  # of the curvature at full steering, for the reference path
-COMPLETION_DISTANCE = 3.0  # m from the end of the route, standing
+COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
 
 
@@ -135,11 +135,13 @@ class EgoDriver:
         edge, lane = path.label(self.s)
         st = plant.state
         backend.place(self.vehicle_id, st.x, st.y, st.yaw, st.speed, edge, lane)
-        passed_red = self._sur is not None and _passed(self._sur.next_tls, tls) \
-            and self._sur.next_tls.state in "rR" and self._sur.next_tls.distance < 15.0
+        passed_red = self._ran_red(sur.next_tls)
         self._sur = sur
         off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
         return StepRecord(rows, distance, passed_red, off_lane)
+
+    def _ran_red(self, tls) -> bool:
+        return self._sur is not None and ran_red(self.backend, self._sur.next_tls, tls)
 
     def _side_of_lane_change(self, edge: str, lane: int) -> int:
         """+1 / -1 when the path leads to the left / right of SUMO's current ``lane`` of
@@ -158,6 +160,13 @@ def _passed(before, now) -> bool:
     """The light seen before is no longer the next one: its stop line was crossed."""
     return before is not None and (now is None or (now.tls_id, now.link_index)
                                    != (before.tls_id, before.link_index))
+
+
+def ran_red(backend, before, now) -> bool:
+    """The stop line of ``before`` was crossed during the last step while its link was
+    red both at the last look and now (a car that starts as it turns green is not counted)."""
+    return (_passed(before, now) and before.state in "rR" and before.distance < 15.0
+            and backend.link_state(before.tls_id, before.link_index) in "rR")
 
 
 def _row(t, st, force, steer, ref, sur, tls) -> tuple:
@@ -191,6 +200,9 @@ class SumoDrivenEgo:
         return self.planner is not None and self.s >= self.path.length - COMPLETION_DISTANCE \
             and self.speed < 0.05
 
+    def _ran_red(self, tls) -> bool:
+        return self._sur is not None and ran_red(self.backend, self._sur.next_tls, tls)
+
     def step(self, sim_time: float, dt: float) -> StepRecord:
         x, y, yaw, speed = self.backend.pose(self.vehicle_id)
         if self.planner is None:
@@ -213,8 +225,7 @@ class SumoDrivenEgo:
             self.planner.step()
         state = VehicleState(x, y, yaw, speed, 0.0, yaw_rate)
         row = _row(sim_time, state, float("nan"), float("nan"), ref, sur, tls)
-        passed_red = self._sur is not None and _passed(self._sur.next_tls, tls) \
-            and self._sur.next_tls.state in "rR" and self._sur.next_tls.distance < 15.0
+        passed_red = self._ran_red(sur.next_tls)
         self._sur = sur
         off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
         return StepRecord([row], max(self.s - previous, 0.0), passed_red, off_lane)

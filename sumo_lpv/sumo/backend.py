@@ -71,6 +71,7 @@ class SumoBackend(Protocol):
     def surroundings(self, vehicle_id: str, look_ahead: float,
                      change_side: int = 0) -> Surroundings: ...
     def collisions(self) -> list[tuple[str, str, str, str]]: ...
+    def link_state(self, tls_id: str, link_index: int) -> str: ...
     def teleported(self) -> list[str]: ...
     def vehicle_count(self) -> int: ...
 
@@ -200,6 +201,10 @@ class ApiBackend:
                 gap = float(dist) + v.getMinGap(other) - own_length - v.getLength(other)
                 candidates.append((gap, speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
+
+    def link_state(self, tls_id: str, link_index: int) -> str:
+        """The current signal of one link of a traffic light (r, y, g, G, ...)."""
+        return self.api.trafficlight.getRedYellowGreenState(tls_id)[link_index]
 
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""
