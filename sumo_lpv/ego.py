@@ -157,9 +157,9 @@ class EgoDriver:
 
 
 def _passed(before, now) -> bool:
-    """The light seen before is no longer the next one: its stop line was crossed."""
-    return before is not None and (now is None or (now.tls_id, now.link_index)
-                                   != (before.tls_id, before.link_index))
+    """The light seen before is no longer the next one: its stop line was crossed. (Only
+    the light's ID counts: a lane change before the line changes the link index.)"""
+    return before is not None and (now is None or now.tls_id != before.tls_id)
 
 
 def ran_red(backend, before, now) -> bool:
