@@ -220,31 +220,37 @@ def test_bad_input_is_one_clear_line_and_exit_code_2(case, networks, tmp_path):
         assert text in lines[0], (text, lines[0])
 
 
-def test_attach_drives_a_vehicle_of_our_own_loop(networks):
-    import libsumo
+@pytest.mark.parametrize("module", ["libsumo", "traci"])
+def test_attach_drives_a_vehicle_of_our_own_loop(module, networks):
+    """libsumo: ego.step() after each simulationStep(); traci: as a StepListener."""
+    import importlib
 
     import sumo_lpv
     from sumo_lpv.sumo.binaries import binary
 
-    libsumo.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
-                   "--no-step-log"])
+    api = importlib.import_module(module)
+    api.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
+               "--no-step-log"])
     try:
-        libsumo.route.add("mine", ["AB", "BC", "CD"])
-        libsumo.vehicle.add("veh0", "mine", depart="now")
-        libsumo.simulationStep()
-        ego = sumo_lpv.attach(libsumo, "veh0")
-        while not ego.finished and libsumo.simulation.getTime() < 120:
-            libsumo.simulationStep()
-            ego.step()
+        api.route.add("mine", ["AB", "BC", "CD"])
+        api.vehicle.add("veh0", "mine", depart="now")
+        api.simulationStep()
+        ego = sumo_lpv.attach(api, "veh0")
+        if module == "traci":
+            api.addStepListener(ego.listener())
+        while not ego.finished and api.simulation.getTime() < 120:
+            api.simulationStep()
+            if module == "libsumo":
+                ego.step()
         assert ego.finished
         state = ego.driver.plant.state
-        libsumo.simulationStep()  # the last placement takes effect
+        api.simulationStep()  # the last placement takes effect
         x, y, yaw, _ = ego.backend.pose("veh0")
         assert (x, y) == pytest.approx((state.x, state.y), abs=1e-6)
         assert yaw == pytest.approx(state.yaw, abs=1e-9)
         assert y > 80.0  # at the end of CD, 60 m north of the arc
     finally:
-        libsumo.close()
+        api.close()
 
 
 def test_traci_backend_runs_the_same_ego(networks, tmp_path):
@@ -273,24 +279,3 @@ def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["route_completed"] and summary["collisions"] == 0
     assert summary["mean_vehicles"] > 2  # the flow of the user's own route file
-
-
-def test_attached_ego_runs_as_a_traci_step_listener(networks):
-    import traci
-
-    import sumo_lpv
-    from sumo_lpv.sumo.binaries import binary
-
-    traci.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
-                 "--no-step-log"])
-    try:
-        traci.route.add("mine", ["AB", "BC", "CD"])
-        traci.vehicle.add("veh0", "mine", depart="now")
-        traci.simulationStep()
-        ego = sumo_lpv.attach(traci, "veh0")
-        traci.addStepListener(ego.listener())
-        while not ego.finished and traci.simulation.getTime() < 120:
-            traci.simulationStep()
-        assert ego.finished
-    finally:
-        traci.close()
