@@ -28,8 +28,7 @@ OFF_LANE = 1.6  # m from a lane's centre: half a lane
 def planner_limits(p: PlannerConfig) -> PlannerLimits:
     speed = SpeedLimits(max_speed=p.max_speed, max_lateral_accel=p.max_lateral_accel,
                         max_accel=p.max_accel, max_decel=p.max_decel, max_jerk=p.max_jerk)
-    return PlannerLimits(speed=speed, max_lateral_accel=p.max_lateral_accel,
-                         emergency_decel=p.emergency_decel, min_gap=p.min_gap,
+    return PlannerLimits(speed=speed, emergency_decel=p.emergency_decel, min_gap=p.min_gap,
                          time_headway=p.time_headway, stop_line_margin=p.stop_line_margin,
                          horizon=p.horizon)
 

@@ -25,6 +25,7 @@ from sumo_lpv.planning.speed_profile import (
     limit_backward,
     preview_time,
     read_envelope,
+    speed_limit,
 )
 
 RESYNC_DISTANCE = 5.0  # m: a reference this far from the car starts again from the car
@@ -47,7 +48,6 @@ class Traffic:
 @dataclass(frozen=True)
 class PlannerLimits:
     speed: SpeedLimits
-    max_lateral_accel: float
     emergency_decel: float
     min_gap: float
     time_headway: float
@@ -66,9 +66,7 @@ class LocalPlanner:
         self.slip = slip
         self.dt = dt
         self.s, self.v, self.a = s0, 0.0, 0.0
-        kappa = np.maximum(np.abs(path.path.curvature), 1e-9)
-        self._cap = np.minimum(np.minimum(path.speed_limits, limits.speed.max_speed),
-                               np.sqrt(limits.max_lateral_accel / kappa))
+        self._cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
         self._s_grid = path.path.s
         self._stop_for_light = ""  # light we decided to stop for
         self._target = (0.0, 0.0)  # (v_env, a_env) read at the last update
