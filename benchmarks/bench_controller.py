@@ -1,9 +1,11 @@
 """Controller and synthesis timing: ``python benchmarks/bench_controller.py``.
 
 Prints microseconds per outer step (kinematic LPV), per inner step (dynamic LPV + RK4
-plant) and per full cascade step, measured on the paper-like circuit, and the time of both
-LMI syntheses. Each timing is the best of ``--repeats`` runs (the machine is shared).
-Targets: inner <= 20 us, outer <= 10 us, both syntheses <= 2 s together.
+plant) and per full cascade step, each called from Python, measured on the paper-like
+circuit; per inner sample of the compiled inner loop the ego runs in SUMO (reference car,
+cascade and plant, 10 samples per call, as per SUMO step); and the time of both LMI
+syntheses. Each timing is the best of ``--repeats`` runs (the machine is shared). Targets:
+inner <= 20 us, outer <= 10 us, both syntheses <= 2 s together.
 """
 
 from __future__ import annotations
@@ -84,6 +86,32 @@ def main() -> None:
         for _, ref, _, _ in seen:
             plant.step(*controller.step(plant.state, ref), dt)
 
+    def compiled():
+        import numpy as np
+
+        from sumo_lpv.config import PlannerConfig
+        from sumo_lpv.ego import planner_limits
+        from sumo_lpv.inner_loop import InnerLoop
+        from sumo_lpv.planning.local_planner import LocalPlanner, Traffic
+        from sumo_lpv.planning.reference_path import ReferencePath
+
+        path = trajectory.path
+        m = len(path.s) - 1  # the circuit is closed: leave out the closing point
+        reference = ReferencePath(np.column_stack([path.x[:m], path.y[:m]]),
+                                  np.full(m, 8.33), ("e",) * m, (0,) * m)
+        planner = LocalPlanner(reference, planner_limits(PlannerConfig()),
+                               SteadySlip.of(params), dt)
+        plant = BicyclePlant(params, plant_state(trajectory.reference(0.0)))
+        controller.reset(plant.state)
+        loop = InnerLoop(planner, controller, plant, 10)
+        planner.update(0.0, 0.0, Traffic())
+        start = time.perf_counter()
+        for _ in range(n // 10):
+            loop.run(10)
+        return time.perf_counter() - start
+
+    compiled()  # compile or load
+    t_compiled = min(compiled() for _ in range(args.repeats)) / (n // 10 * 10) * 1e6
     t_outer = best_of(args.repeats, outer) / len(outer_inputs) * 1e6
     t_inner = best_of(args.repeats, inner) / n * 1e6
     t_cascade = best_of(args.repeats, cascade) / n * 1e6
@@ -94,6 +122,8 @@ def main() -> None:
           f"ratio {t_inner / 20:.2f}")
     print(f"cascade step incl. plant (per 0.01 s): {t_cascade:7.2f} us   "
           f"real-time factor {dt / (t_cascade * 1e-6):.0f}x")
+    print(f"compiled inner loop (reference car + cascade + plant, per 0.01 s): "
+          f"{t_compiled:5.2f} us")
 
     start = time.perf_counter()
     from sumo_lpv.lpv.design import synthesize_design

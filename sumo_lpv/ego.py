@@ -9,12 +9,13 @@ speed, so the other vehicles react to it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller, body_frame_errors
+from sumo_lpv.inner_loop import InnerLoop
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
-from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
@@ -40,13 +41,13 @@ def reference_path(net, route: list[str], params: VehicleParams,
 
     centre = route_centerline(net, route)
     return ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
-                         centre.junctions, smoothing=planner.curvature_smoothing / 2,
+                         centre.signals, centre.lights,
+                         smoothing=planner.curvature_smoothing / 2,
                          max_curvature=MAX_CURVATURE_SHARE * math.tan(params.max_steer)
                          / params.wheelbase)
 
 
-@dataclass(frozen=True)
-class StepRecord:
+class StepRecord(NamedTuple):
     """What one SUMO step of the ego produced (for logs and counters)."""
 
     rows: list[tuple]  # trajectory rows (one, or one per inner step)
@@ -72,15 +73,14 @@ class EgoDriver:
         self.plant: BicyclePlant | None = None
         self.planner: LocalPlanner | None = None
         self.s = 0.0
-        self._sur = None
+        self._light: SignalAhead | None = None
         self._change_side = 0
+        self.inner: InnerLoop | None = None
+        self._inner_steps = 0
 
-    @property
-    def started(self) -> bool:
-        return self.plant is not None
-
-    def start(self) -> None:
-        """Take control of the (inserted) vehicle where SUMO put it, standing."""
+    def start(self, dt: float) -> None:
+        """Take control of the (inserted) vehicle where SUMO put it, standing; SUMO steps
+        ``dt`` s."""
         self.backend.take_control(self.vehicle_id)
         self.controller.follow(self.path.path)
         x, y, _, _ = self.backend.pose(self.vehicle_id)
@@ -91,88 +91,88 @@ class EgoDriver:
         self.planner = LocalPlanner(self.path, planner_limits(self.planner_config),
                                     SteadySlip.of(self.params),
                                     self.controller.sample_time_s, s0=self.s)
+        self._inner_steps = round(dt / self.controller.sample_time_s)
+        self.inner = InnerLoop(self.planner, self.controller, self.plant, self._inner_steps)
 
     @property
     def finished(self) -> bool:
         """Standing at the end of its route."""
-        return (self.started and self.s >= self.path.length - COMPLETION_DISTANCE
-                and self.plant.state.speed < 0.05)
+        return (self.plant is not None and self.s >= self.path.length - COMPLETION_DISTANCE
+                and self.plant.x[3] < 0.05)
 
     def step(self, sim_time: float, dt: float) -> StepRecord:
         """One SUMO step of ``dt`` s from ``sim_time``; call it before stepping SUMO."""
-        if not self.started:
-            self.start()
-        backend, path, plant, cfg = self.backend, self.path, self.plant, self.planner_config
-        sur = backend.surroundings(self.vehicle_id, cfg.horizon, self._change_side)
-        tls = sur.next_tls
-        if tls is not None and path.junction_at(self.s + self.front) == tls.tls_id:
-            tls = None  # past its stop line, inside its junction: clear it, do not stop
-        light_distance = float("inf")
-        if tls is not None:
-            # the stop line where the path enters the junction, on the path's own arc length
-            # (SUMO's distance uses lane lengths, which differ from the shapes)
-            line = path.junction_entry(tls.tls_id, self.s)
-            light_distance = tls.distance if line is None else line - self.s - self.front
-        self.planner.update(self.s, plant.state.speed, Traffic(
-            leader_gap=sur.leader_gap, leader_speed=sur.leader_speed,
-            light_distance=light_distance, light_state=tls.state if tls else "",
-            light_id=tls.tls_id if tls else "", side_gap=sur.side_gap,
-            side_speed=sur.side_speed, yield_distance=sur.yield_distance))
-        h = self.controller.sample_time_s
-        inner = round(dt / h)
-        rows, distance = [], 0.0
-        for k in range(inner):
-            ref = self.planner.step()
-            force, steer = self.controller.step(plant.state, ref)
-            before = plant.state
-            if self.log_inner or k == 0:
-                rows.append(_row(sim_time + k * h, before, force, steer, ref, sur, tls))
-            plant.step(force, steer, h)
-            distance += math.hypot(plant.state.x - before.x, plant.state.y - before.y)
-        self.s = path.project(plant.state.x, plant.state.y, self.s)
-        self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index)
-        edge, lane = path.label(self.s)
-        st = plant.state
-        backend.place(self.vehicle_id, st.x, st.y, st.yaw, st.speed, edge, lane)
-        passed_red = self._ran_red(sur.next_tls)
-        self._sur = sur
-        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
+        if self.plant is None:
+            self.start(dt)
+        backend, path, plant, inner = self.backend, self.path, self.plant, self.inner
+        sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
+                                   self._change_side)
+        light = signal_ahead(backend, path, self.s + self.front)
+        if light is None:
+            traffic = Traffic(sur.leader_gap, sur.leader_speed, side_gap=sur.side_gap,
+                              side_speed=sur.side_speed, yield_distance=sur.yield_distance)
+        else:
+            traffic = Traffic(sur.leader_gap, sur.leader_speed, light.distance, light.state,
+                              light.line.signal, sur.side_gap, sur.side_speed,
+                              sur.yield_distance)
+        self.planner.update(self.s, plant.x[3], traffic)
+        steps = self._inner_steps
+        distance = inner.run(steps)
+        context = (sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
+                   light.state if light else "")
+        if self.log_inner:
+            h = self.controller.sample_time_s
+            rows = [(sim_time + k * h, *values, *context)
+                    for k, values in enumerate(inner.log[:steps].tolist())]
+        else:
+            rows = [(sim_time, *inner.log[0].tolist(), *context)]
+        x, y, yaw, speed = plant.x[:4].tolist()
+        self.s = s = path.project(x, y, self.s)
+        edge, lane = path.label(s)
+        self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
+        backend.place(self.vehicle_id, x, y, yaw, speed, edge, lane)
+        passed_red = ran_red(backend, self._light, light)
+        self._light = light
+        off_lane = abs(sur.lateral_offset) > OFF_LANE and sur.edge[:1] != ":"
         return StepRecord(rows, distance, passed_red, off_lane)
 
-    def _ran_red(self, tls) -> bool:
-        return self._sur is not None and ran_red(self.backend, self._sur.next_tls, tls)
-
-    def _side_of_lane_change(self, edge: str, lane: int) -> int:
+    def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
+                             path_lane: int) -> int:
         """+1 / -1 when the path leads to the left / right of SUMO's current ``lane`` of
         ``edge`` within the look-ahead (a lane change is coming or under way), else 0.
-        Never inside junctions: parallel junction lanes are not lane changes."""
+        Never inside junctions: parallel junction lanes are not lane changes.
+        (``path_edge``, ``path_lane``: the path's label where the car is.)"""
         if edge.startswith(":"):
             return 0
-        for ahead in (0.0, LANE_CHANGE_LOOK_AHEAD):
-            ahead_edge, ahead_lane = self.path.label(self.s + ahead)
-            if ahead_edge == edge and ahead_lane != lane:
-                return 1 if ahead_lane > lane else -1
+        if path_edge != edge or path_lane == lane:
+            path_edge, path_lane = self.path.label(self.s + LANE_CHANGE_LOOK_AHEAD)
+        if path_edge == edge and path_lane != lane:
+            return 1 if path_lane > lane else -1
         return 0
 
 
-def _passed(before, now) -> bool:
-    """The light seen before is no longer the next one: its stop line was crossed. (Only
-    the light's ID counts: a lane change before the line changes the link index.)"""
-    return before is not None and (now is None or now.tls_id != before.tls_id)
+class SignalAhead(NamedTuple):
+    """The next stop line on the ego's path and its signal now."""
+
+    line: StopLine
+    distance: float  # m, front bumper to the stop line, along the path
+    state: str  # SUMO link state of the signal: r, y, g, G, ...
 
 
-def ran_red(backend, before, now) -> bool:
+def signal_ahead(backend, path: ReferencePath, s_front: float) -> SignalAhead | None:
+    """The first stop line beyond the front bumper at arc length ``s_front`` [m]."""
+    line = path.stop_line_after(s_front)
+    if line is None:
+        return None
+    return SignalAhead(line, line.s - s_front, backend.link_state(line.signal, line.link))
+
+
+def ran_red(backend, before: SignalAhead | None, now: SignalAhead | None) -> bool:
     """The stop line of ``before`` was crossed during the last step while its link was
     red both at the last look and now (a car that starts as it turns green is not counted)."""
-    return (_passed(before, now) and before.state in "rR" and before.distance < 15.0
-            and backend.link_state(before.tls_id, before.link_index) in "rR")
-
-
-def _row(t, st, force, steer, ref, sur, tls) -> tuple:
-    x_e, y_e, yaw_e = body_frame_errors(st.x, st.y, st.yaw, ref)
-    return (t, st.x, st.y, st.yaw, st.speed, st.slip, st.yaw_rate, force, steer, ref.x, ref.y,
-            ref.yaw, ref.speed, ref.yaw_rate, x_e, y_e, yaw_e, sur.edge, sur.lane_index,
-            sur.leader_id, sur.leader_gap, tls.state if tls else "")
+    passed = before is not None and (now is None or now.line != before.line)
+    return (passed and before.state in "rR"
+            and backend.link_state(before.line.signal, before.line.link) in "rR")
 
 
 class SumoDrivenEgo:
@@ -192,15 +192,12 @@ class SumoDrivenEgo:
         self.s = 0.0
         self.speed = 0.0
         self._yaw = None
-        self._sur = None
+        self._light: SignalAhead | None = None
 
     @property
     def finished(self) -> bool:
         return self.planner is not None and self.s >= self.path.length - COMPLETION_DISTANCE \
             and self.speed < 0.05
-
-    def _ran_red(self, tls) -> bool:
-        return self._sur is not None and ran_red(self.backend, self._sur.next_tls, tls)
 
     def step(self, sim_time: float, dt: float) -> StepRecord:
         x, y, yaw, speed = self.backend.pose(self.vehicle_id)
@@ -214,17 +211,20 @@ class SumoDrivenEgo:
         self._yaw = yaw
         self.speed = speed
         sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon)
-        tls = sur.next_tls
+        light = signal_ahead(self.backend, self.path, self.s + self.front)
         self.planner.update(self.s, speed, Traffic(
             leader_gap=sur.leader_gap, leader_speed=sur.leader_speed,
-            light_distance=tls.distance if tls else float("inf"),
-            light_state=tls.state if tls else "", light_id=tls.tls_id if tls else ""))
+            light_distance=light.distance if light else float("inf"),
+            light_state=light.state if light else "",
+            light_id=light.line.signal if light else ""))
         ref = self.planner.step()
         for _ in range(9):
             self.planner.step()
-        state = VehicleState(x, y, yaw, speed, 0.0, yaw_rate)
-        row = _row(sim_time, state, float("nan"), float("nan"), ref, sur, tls)
-        passed_red = self._ran_red(sur.next_tls)
-        self._sur = sur
+        row = (sim_time, x, y, yaw, speed, 0.0, yaw_rate, float("nan"), float("nan"), ref.x,
+               ref.y, ref.yaw, ref.speed, ref.yaw_rate, *body_frame_errors(x, y, yaw, ref),
+               sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
+               light.state if light else "")
+        passed_red = ran_red(self.backend, self._light, light)
+        self._light = light
         off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
         return StepRecord([row], max(self.s - previous, 0.0), passed_red, off_lane)

@@ -15,35 +15,52 @@ TRAJECTORY_COLUMNS = (
     "err_long_m", "err_lat_m", "err_yaw_rad", "edge", "lane", "leader_id", "leader_gap_m",
     "tls_state",
 )
+NUMERIC_COLUMNS = 17  # the first 17 columns are numbers, the rest labels
 FLUSH_EVERY = 50  # rows
+_NUMBERS = ",".join(["%.6f"] * NUMERIC_COLUMNS)
 
 
 class TrajectoryWriter:
-    """Appends rows to ``trajectory.csv``; flushes every ``FLUSH_EVERY`` rows and on close."""
+    """Appends rows to ``trajectory.csv`` (numbers with 6 decimals, infinity as an empty
+    field); formats, writes and flushes them every ``FLUSH_EVERY`` rows and on close."""
 
     def __init__(self, path: Path) -> None:
         self._file = open(path, "w", newline="")  # noqa: SIM115 (closed in close())
-        self._csv = csv.writer(self._file)
-        self._csv.writerow(TRAJECTORY_COLUMNS)
-        self._rows = 0
+        csv.writer(self._file).writerow(TRAJECTORY_COLUMNS)
+        self._pending: list[tuple] = []
 
     def write(self, row: tuple) -> None:
-        self._csv.writerow(_fmt(v) for v in row)
-        self._rows += 1
-        if self._rows % FLUSH_EVERY == 0:
-            self._file.flush()
+        self._pending.append(row)
+        if len(self._pending) >= FLUSH_EVERY:
+            self.flush()
+
+    def flush(self) -> None:
+        self._file.write("".join(_line(row) for row in self._pending))
+        self._pending.clear()
+        self._file.flush()
 
     def close(self) -> None:
         if not self._file.closed:
-            self._file.flush()
+            self.flush()
             self._file.close()
 
 
-def _fmt(value):
-    if isinstance(value, float):
-        if math.isinf(value):
-            return ""
-        return f"{value:.6f}"
+def _line(row: tuple) -> str:
+    numbers = _NUMBERS % row[:NUMERIC_COLUMNS]
+    if "inf" in numbers:
+        numbers = ",".join(_number(v) for v in row[:NUMERIC_COLUMNS])
+    edge, lane, leader_id, leader_gap, tls_state = row[NUMERIC_COLUMNS:]
+    return (f"{numbers},{_text(edge)},{lane},{_text(leader_id)},{_number(leader_gap)},"
+            f"{_text(tls_state)}\r\n")
+
+
+def _number(value: float) -> str:
+    return "" if math.isinf(value) else f"{value:.6f}"
+
+
+def _text(value: str) -> str:
+    if "," in value or '"' in value or "\n" in value or "\r" in value:
+        return '"' + value.replace('"', '""') + '"'
     return value
 
 

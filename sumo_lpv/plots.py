@@ -50,7 +50,7 @@ def plot_run(run_dir: Path) -> list[Path]:
     ax.plot(data["x_ref_m"], data["y_ref_m"], "b--", lw=1.0, label="reference")
     ax.plot(data["x_m"], data["y_m"], "r-", lw=1.0, label="driven")
     ax.set(xlabel="x [m]", ylabel="y [m]", title="Route and driven path", aspect="equal")
-    ax.legend()
+    ax.legend(loc="upper left")  # a fixed place: "best" searches every line (seconds)
     save(fig, "map.png")
 
     for name, (col, ref, unit, title) in {
@@ -61,7 +61,7 @@ def plot_run(run_dir: Path) -> list[Path]:
         ax.plot(t, data[ref], "b--", lw=1.0, label="reference")
         ax.plot(t, data[col], "r-", lw=0.8, label="response")
         ax.set(xlabel="time [s]", ylabel=f"{title.lower()} [{unit}]", title=title)
-        ax.legend()
+        ax.legend(loc="upper right")
         save(fig, name)
 
     for name, title, (top, top_label), (bottom, bottom_label) in (

@@ -9,6 +9,7 @@ or Ctrl-C keeps what was computed.
 from __future__ import annotations
 
 import contextlib
+import gc
 import itertools
 import time
 from dataclasses import dataclass, field
@@ -118,6 +119,9 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     ego_teleported = False
     dt = scenario.sumo.step_length
     backend.start(sumo_args(scenario, routes))
+    # the network graph and the path live through the loop: keep the cyclic garbage
+    # collector from walking them again and again while it runs
+    gc.freeze()
     try:
         backend.add_vehicle_type(EGO_TYPE, body.length(params), body.width,
                                  scenario.planner.min_gap)
@@ -161,6 +165,7 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
         status = "failed"
         raise
     finally:
+        gc.unfreeze()
         writer.close()
         with contextlib.suppress(Exception):  # closing a SUMO that already failed
             backend.close()
@@ -178,6 +183,8 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
 def _count_collisions(backend, ego: str, counters: _Counters, sim_time: float) -> None:
     """Count each new collision involving the ego once (a touch lasts several steps)."""
     current = {c for c in backend.collisions() if ego in c[:2]}
+    if not current and not counters.seen_collisions:
+        return
     for collider, victim, kind, lane in current - counters.seen_collisions:
         counters.collisions += 1
         counters.collision_events.append({"time_s": sim_time, "collider": collider,

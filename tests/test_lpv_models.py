@@ -90,16 +90,16 @@ def test_feedforward_gives_unit_dc_gain(fresh_design):
 
 
 def test_tabulated_feedforward_matches_the_exact_solve(shipped_design):
-    from sumo_lpv.lpv.feedforward import FeedforwardTable, exact_feedforward
+    from sumo_lpv.lpv.feedforward import exact_feedforward, feedforward_at, feedforward_grid
 
     d = shipped_design.settings.dynamic
     schedule = shipped_design.dynamic.schedule()
-    table = FeedforwardTable(P, schedule, d.filter_gain, d.sigma_offset)
+    grid = feedforward_grid(P, schedule, d.filter_gain, d.sigma_offset)
     rng = np.random.default_rng(5)
     worst = 0.0
     for v, sigma in zip(rng.uniform(*d.v_bounds, 200), rng.uniform(*d.sigma_bounds, 200),
                         strict=True):
         exact = exact_feedforward(P, schedule, d.filter_gain, d.sigma_offset, v, sigma)
-        worst = max(worst, np.abs(np.array(table(v, sigma)) - exact.ravel()).max()
+        worst = max(worst, np.abs(np.array(feedforward_at(grid, v, sigma)) - exact.ravel()).max()
                     / np.abs(exact).max())
     assert worst < 5e-3

@@ -112,6 +112,20 @@ def test_slow_leader_is_followed_with_a_positive_gap(networks, tmp_path):
     assert speed[-100:].max() < 3.3  # no faster than the leader once behind it
 
 
+def test_the_path_knows_the_stop_line_and_link_of_its_signal(networks):
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+
+    net = read_net(networks["signalled"])
+    path = reference_path(net, ["AB", "BC"], VehicleParams(), PlannerConfig())
+    (line,) = path.stop_lines
+    assert (line.signal, line.link) == ("B", 0)
+    x, y = path.path.at(line.s)[:2]
+    end_x, end_y = net.getLane("AB_0").getShape()[-1]
+    assert math.hypot(x - end_x, y - end_y) < 0.3
+    assert path.stop_line_after(line.s - 1.0) == line and path.stop_line_after(line.s) is None
+
+
 def test_red_light_stop_wait_and_go(networks, tmp_path):
     summary, rows = run(networks["signalled"], tmp_path, density=0.0, duration=120.0,
                         ego={"route": ["AB", "BC"]})

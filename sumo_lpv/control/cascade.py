@@ -3,15 +3,43 @@
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
 
 from sumo_lpv.control.base import Actuation, ReferencePoint
-from sumo_lpv.control.dynamic import DynamicLPV
-from sumo_lpv.control.kinematic import KinematicLPV
+from sumo_lpv.control.dynamic import DynamicGains, DynamicLPV, dynamic_step
+from sumo_lpv.control.kinematic import KinematicGains, KinematicLPV, kinematic_feedback
 from sumo_lpv.lpv.design import Design, load_design, sample_time_ratio
 from sumo_lpv.vehicle.model import VehicleState
 
 HOLD_BELOW = 0.5
 """Speed [m/s] below which a car with a standing reference is braked and held."""
+
+
+class CascadeParts(NamedTuple):
+    """Both loops as the compiled step reads them, and the cascade's own state."""
+
+    kinematic: KinematicGains
+    dynamic: DynamicGains
+    outer_every: int  # inner samples per outer sample
+    memory: np.ndarray  # (6,): inner calls, held K_C x_C (2) and theta_e, v_cmd, omega_cmd
+
+
+@njit(cache=True)
+def cascade_step(parts, state, ref):
+    """One inner sample of the cascade at the plant ``state`` towards the ``ReferencePoint``
+    ``ref``; returns (force [N], steer [rad]). The outer loop runs every ``outer_every``."""
+    m = parts.memory
+    if int(m[0]) % parts.outer_every == 0:
+        m[1], m[2], m[3] = kinematic_feedback(parts.kinematic, state, ref.x, ref.y, ref.yaw,
+                                              ref.speed)
+    m[0] += 1.0
+    hold = ref.speed <= 0.0 and ref.accel <= 0.0 and state.speed < HOLD_BELOW
+    m[4] = 0.0 if hold else max(0.0, ref.speed * math.cos(m[3]) + m[1])
+    m[5] = ref.yaw_rate + m[2]
+    return dynamic_step(parts.dynamic, state, m[4], m[5], ref.accel, hold)
 
 
 class LPVCascade:
@@ -25,6 +53,9 @@ class LPVCascade:
     The reference acceleration reaches the inner loop as a force M a_ref (our addition).
     When the reference stands still and the car is slower than ``HOLD_BELOW`` the car is
     braked to a stop and held, rather than crept towards a residual position error.
+
+    The loops run compiled (``cascade_step`` over ``parts``), so that a simulator loop
+    that is compiled too can call them without Python in between.
     """
 
     name = "lpv"
@@ -50,7 +81,8 @@ class LPVCascade:
             design.dynamic.schedule(), self.params, settings.dynamic.filter_gain,
             settings.dynamic.sigma_offset, self.sample_time_s, dyn_point,
         )
-        self.reset(VehicleState())
+        self.parts = CascadeParts(self.kinematic.gains, self.dynamic.gains, self.outer_every,
+                                  np.zeros(6))
 
     def follow(self, path) -> None:
         """The cascade needs only the reference points, not the path."""
@@ -61,23 +93,21 @@ class LPVCascade:
 
     @property
     def scheduling_clamped_count(self) -> int:
-        return self.kinematic.schedule.clamped_count + self.dynamic.schedule.clamped_count
+        return self.kinematic.clamped_count + self.dynamic.clamped_count
+
+    @property
+    def v_cmd(self) -> float:
+        """The speed command [m/s] the inner loop got last."""
+        return float(self.parts.memory[4])
+
+    @property
+    def omega_cmd(self) -> float:
+        """The yaw-rate command [rad/s] the inner loop got last."""
+        return float(self.parts.memory[5])
 
     def reset(self, state: VehicleState) -> None:
         self.dynamic.reset()
-        self._calls = 0
-        self._feedback = (0.0, 0.0, 0.0)
-        self.v_cmd = state.speed
-        self.omega_cmd = state.yaw_rate
+        self.parts.memory[:] = 0.0
 
     def step(self, state: VehicleState, reference: ReferencePoint) -> Actuation:
-        if self._calls % self.outer_every == 0:
-            self._feedback = self.kinematic.feedback(state, reference)
-        self._calls += 1
-        fb_v, fb_omega, theta_e = self._feedback
-        hold = reference.speed <= 0.0 and reference.accel <= 0.0 and state.speed < HOLD_BELOW
-        self.v_cmd = 0.0 if hold else max(0.0, reference.speed * math.cos(theta_e) + fb_v)
-        self.omega_cmd = reference.yaw_rate + fb_omega
-        return Actuation(
-            *self.dynamic.step(state, self.v_cmd, self.omega_cmd, reference.accel, hold)
-        )
+        return Actuation(*cascade_step(self.parts, state, reference))

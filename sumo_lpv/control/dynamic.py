@@ -4,7 +4,7 @@ x_D = (v, alpha, omega, F_xR, delta, i_p) with i_p' = omega_ref - omega; u_f dri
 Apkarian filter F' = gamma (u_F - F), delta' = gamma (u_delta - delta), whose output is
 applied to the vehicle. The filter is integrated exactly over each sample and clipped to the
 actuator limits; the integral stops while steering is saturated (anti-windup).
-N_ff = [C (-A - B K)^-1 B]^-1 at the current scheduling point (``FeedforwardTable``).
+N_ff = [C (-A - B K)^-1 B]^-1 at the current scheduling point (``feedforward_grid``).
 Below the polytope's lowest v the gains of that v are used (the paper's translation).
 
 An acceleration feedforward is ours: the reference acceleration a_ref needs an extra force
@@ -16,14 +16,78 @@ since the loop has no integral on v.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
-from sumo_lpv.lpv.feedforward import FeedforwardTable
-from sumo_lpv.lpv.gain_schedule import GainSchedule
+import numpy as np
+from numba import njit
+
+from sumo_lpv.lpv.feedforward import FeedforwardGrid, feedforward_at, feedforward_grid
+from sumo_lpv.lpv.gain_schedule import GainSchedule, GainTable, interpolate_gain
 from sumo_lpv.vehicle.model import VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
 
 HOLD_FORCE = 500.0
 """Brake force [N] that holds the car at a standstill."""
+
+
+class DynamicGains(NamedTuple):
+    """What the compiled inner loop reads, and its state."""
+
+    table: GainTable  # vertex gains over (v, sigma)
+    feedforward: FeedforwardGrid
+    fixed_gain: np.ndarray  # (12,) a frozen gain, or empty: scheduled
+    fixed_feedforward: np.ndarray  # (4,) N_ff at the frozen point
+    v_min: float  # m/s, lowest v of the polytope
+    sigma_offset: float  # rad
+    blend: float  # 1 - exp(-gamma h): the exact filter update over one sample
+    sample_time_s: float
+    mass: float  # kg
+    min_force: float  # N
+    max_force: float  # N
+    max_steer: float  # rad
+    memory: np.ndarray  # (3,): applied force [N], steering [rad], yaw-rate integral [rad]
+    counts: np.ndarray  # int64 (2,): saturated samples, clamped scheduling points
+    work: np.ndarray  # (12,) room for the interpolated gain
+
+
+@njit(cache=True)
+def dynamic_step(g, state, v_ref, omega_ref, accel_ref, hold):
+    """Advance ``g.memory`` one sample; return the (force [N], steer [rad]) to apply."""
+    force0, steer0, integral = g.memory[0], g.memory[1], g.memory[2]
+    v_s = max(state.speed, g.v_min)
+    sigma = steer0 + g.sigma_offset
+    if g.fixed_gain.shape[0]:
+        k = g.fixed_gain
+        n = (g.fixed_feedforward[0], g.fixed_feedforward[1], g.fixed_feedforward[2],
+             g.fixed_feedforward[3])
+    else:
+        k = g.work
+        if interpolate_gain(g.table, (v_s, sigma), k):
+            g.counts[1] += 1
+        n = feedforward_at(g.feedforward, v_s, sigma)
+    x0, x1, x2 = state.speed, state.slip, state.yaw_rate
+    f_ref = g.mass * accel_ref
+    u_force = (k[0] * x0 + k[1] * x1 + k[2] * x2 + k[3] * force0 + k[4] * steer0
+               + k[5] * integral + n[0] * v_ref + n[1] * omega_ref + (1.0 - k[3]) * f_ref)
+    u_steer = (k[6] * x0 + k[7] * x1 + k[8] * x2 + k[9] * force0 + k[10] * steer0
+               + k[11] * integral + n[2] * v_ref + n[3] * omega_ref - k[9] * f_ref)
+    force = force0 + g.blend * (u_force - force0)
+    steer = steer0 + g.blend * (u_steer - steer0)
+    if hold:
+        force = min(force, -HOLD_FORCE)
+    saturated = False
+    if force > g.max_force or force < g.min_force:
+        force = min(max(force, g.min_force), g.max_force)
+        saturated = True
+    steer_saturated = abs(steer) > g.max_steer
+    if steer_saturated:
+        steer = math.copysign(g.max_steer, steer)
+    if saturated or steer_saturated:
+        g.counts[0] += 1
+    if not steer_saturated:
+        g.memory[2] = integral + (omega_ref - state.yaw_rate) * g.sample_time_s
+    g.memory[0], g.memory[1] = force, steer
+    return force, steer
 
 
 class DynamicLPV:
@@ -41,22 +105,40 @@ class DynamicLPV:
         """``fixed_point`` (v, sigma) freezes gain and feedforward there (no scheduling)."""
         self.schedule = schedule
         self.params = params
-        self.sigma_offset = sigma_offset
         self.sample_time_s = sample_time_s
-        self.feedforward = FeedforwardTable(params, schedule, filter_gain, sigma_offset)
-        self._v_min = schedule.polytope.lower[0]
-        self._blend = 1.0 - math.exp(-filter_gain * sample_time_s)
-        self.saturation_count = 0
-        self._fixed = None
+        grid = feedforward_grid(params, schedule, filter_gain, sigma_offset)
+        fixed_gain = fixed_ff = np.empty(0)
         if fixed_point is not None:
-            self._fixed = (schedule.flat_gain(fixed_point), self.feedforward(*fixed_point))
-        self.reset()
+            fixed_gain = np.array(schedule.flat_gain(fixed_point))
+            fixed_ff = np.array(feedforward_at(grid, *fixed_point))
+        self.gains = DynamicGains(
+            schedule.table, grid, fixed_gain, fixed_ff, schedule.polytope.lower[0],
+            sigma_offset, 1.0 - math.exp(-filter_gain * sample_time_s), sample_time_s,
+            params.mass, params.min_force, params.max_force, params.max_steer,
+            np.zeros(3), np.zeros(2, dtype=np.int64), np.empty(12))
+
+    @property
+    def force(self) -> float:
+        """Filter state: the applied rear force, N."""
+        return float(self.gains.memory[0])
+
+    @property
+    def steer(self) -> float:
+        """Filter state: the applied steering, rad."""
+        return float(self.gains.memory[1])
+
+    @property
+    def saturation_count(self) -> int:
+        return int(self.gains.counts[0])
+
+    @property
+    def clamped_count(self) -> int:
+        """Samples whose scheduling point lay outside the polytope."""
+        return int(self.gains.counts[1])
 
     def reset(self, force: float = 0.0, steer: float = 0.0) -> None:
         """Filter states (applied force [N], steering [rad]) and the integral to start from."""
-        self.force = force
-        self.steer = steer
-        self.integral = 0.0
+        self.gains.memory[:] = (force, steer, 0.0)
 
     def step(
         self, state: VehicleState, v_ref: float, omega_ref: float, accel_ref: float = 0.0,
@@ -66,35 +148,4 @@ class DynamicLPV:
 
         ``hold`` keeps the brake on (at least ``HOLD_FORCE``) to stand still.
         """
-        p = self.params
-        v_s = max(state.speed, self._v_min)
-        sigma = self.steer + self.sigma_offset
-        if self._fixed is None:
-            k = self.schedule.flat_gain((v_s, sigma))
-            n = self.feedforward(v_s, sigma)
-        else:
-            k, n = self._fixed
-        x0, x1, x2, x3, x4, x5 = (state.speed, state.slip, state.yaw_rate, self.force,
-                                  self.steer, self.integral)
-        f_ref = p.mass * accel_ref
-        u_force = (k[0] * x0 + k[1] * x1 + k[2] * x2 + k[3] * x3 + k[4] * x4 + k[5] * x5
-                   + n[0] * v_ref + n[1] * omega_ref + (1.0 - k[3]) * f_ref)
-        u_steer = (k[6] * x0 + k[7] * x1 + k[8] * x2 + k[9] * x3 + k[10] * x4 + k[11] * x5
-                   + n[2] * v_ref + n[3] * omega_ref - k[9] * f_ref)
-        force = self.force + self._blend * (u_force - self.force)
-        steer = self.steer + self._blend * (u_steer - self.steer)
-        if hold:
-            force = min(force, -HOLD_FORCE)
-        saturated = False
-        if force > p.max_force or force < p.min_force:
-            force = min(max(force, p.min_force), p.max_force)
-            saturated = True
-        steer_saturated = abs(steer) > p.max_steer
-        if steer_saturated:
-            steer = math.copysign(p.max_steer, steer)
-        if saturated or steer_saturated:
-            self.saturation_count += 1
-        if not steer_saturated:
-            self.integral += (omega_ref - state.yaw_rate) * self.sample_time_s
-        self.force, self.steer = force, steer
-        return force, steer
+        return dynamic_step(self.gains, state, v_ref, omega_ref, accel_ref, hold)

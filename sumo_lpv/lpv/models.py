@@ -111,7 +111,8 @@ TRACKED_OUTPUTS = np.array([[1.0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0]])
 def feedforward_gain(A5: np.ndarray, B5: np.ndarray, K5: np.ndarray) -> np.ndarray:
     """N_ff = [C (-A - B K)^-1 B]^-1 (2x2) so that (v, omega) settle at (v_ref, omega_ref).
 
-    ``K5`` is the dynamic gain without its integral column (u = K x convention).
+    ``K5`` is the dynamic gain without its integral column (u = K x convention). Stacks
+    of A5 and K5 (leading axes) give a stack of N_ff.
     """
     dc_gain = TRACKED_OUTPUTS @ np.linalg.solve(-(A5 + B5 @ K5), B5)
     return np.linalg.inv(dc_gain)

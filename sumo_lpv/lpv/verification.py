@@ -17,7 +17,6 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.linalg import expm
 
 from sumo_lpv.lpv.gain_schedule import GainSchedule
 
@@ -50,6 +49,8 @@ class LoopReport:
 
 def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
     """Zero-order-hold discretisation (Phi, Gamma) of (A, B) with step h seconds."""
+    from scipy.linalg import expm  # here: a run loads designs without verifying them
+
     n, m = B.shape
     M = np.zeros((n + m, n + m))
     M[:n, :n], M[:n, n:] = A, B

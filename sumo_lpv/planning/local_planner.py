@@ -12,17 +12,19 @@ Positions are arc lengths of the ego's CoG path.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
-from sumo_lpv.planning.reference import ReferencePoint, reference_at
+from sumo_lpv.jit import bind
+from sumo_lpv.planning.reference import ReferencePoint, reference_point
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.slip import NO_SLIP, SteadySlip
 from sumo_lpv.planning.speed_profile import (
     SpeedLimits,
     advance,
-    limit_backward,
+    envelope_at,
     preview_time,
     read_envelope,
     speed_limit,
@@ -31,8 +33,7 @@ from sumo_lpv.planning.speed_profile import (
 RESYNC_DISTANCE = 5.0  # m: a reference this far from the car starts again from the car
 
 
-@dataclass(frozen=True)
-class Traffic:
+class Traffic(NamedTuple):
     """What constrains the ego at one kinematic step (distances from the ego's CoG)."""
 
     leader_gap: float = float("inf")  # m, ego front bumper to leader rear bumper
@@ -45,8 +46,9 @@ class Traffic:
     yield_distance: float = float("inf")  # m, front bumper to a conflict it must yield at
 
 
-@dataclass(frozen=True)
-class PlannerLimits:
+class PlannerLimits(NamedTuple):
+    """The planner's settings (SI units)."""
+
     speed: SpeedLimits
     emergency_decel: float
     min_gap: float
@@ -56,89 +58,125 @@ class PlannerLimits:
     end_margin: float = 1.0  # m before the end of the path
 
 
+@njit(cache=True)
+def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, preview):
+    """Plan the envelope over ``horizon`` m from the reference car at (s [m], v [m/s]).
+
+    ``cap`` is the speed cap per point of ``s_grid``; the envelope stops at ``stop_at``
+    (v^2 <= 2 decel (stop_at - s), exact between grid points), reaches each ``followed``
+    (target position [m], speed [m/s]) row's speed at its position and can slow down with
+    ``decel`` for all of that (one backward pass, as ``limit_backward``). Returns (v_env,
+    a_env) as the car reads it ``v preview`` m ahead (``read_envelope``), and the envelope
+    speed at ``s``.
+    """
+    lo = max(np.searchsorted(s_grid, s) - 1, 0)
+    hi = min(np.searchsorted(s_grid, s + horizon) + 1, len(s_grid))
+    grid = s_grid[lo:hi]
+    v2 = np.empty(hi - lo)
+    lowest = np.inf
+    for i in range(hi - lo - 1, -1, -1):
+        x = grid[i]
+        bound = min(cap[lo + i] * cap[lo + i], 2.0 * decel * max(stop_at - x, 0.0))
+        for j in range(followed.shape[0]):
+            target, speed = followed[j, 0], followed[j, 1]
+            bound = min(bound, max(speed * speed + 2.0 * decel * (target - x), 0.0))
+        lowest = min(lowest, bound + 2.0 * decel * x)
+        v2[i] = max(lowest - 2.0 * decel * x, 0.0)
+    v_env, a_env = read_envelope(grid, v2, s, s + v * preview)
+    return v_env, a_env, envelope_at(grid, v2, s)[0]
+
+
+@njit(cache=True)
+def plan_target(car, target, s_grid, cap, lim, end, s_ego, v_ego, leader_gap, leader_speed,
+                side_gap, side_speed, light_distance, light_red, light_amber, decided,
+                yield_distance):
+    """Set the reference car's ``target`` for the next kinematic period (see the module
+    docstring); ``car`` restarts from the ego (``s_ego`` m, ``v_ego`` m/s) when it is more
+    than ``RESYNC_DISTANCE`` away. Distances are those of ``Traffic``; ``decided``: the
+    reference already stops for this light. Returns whether it stops for the light."""
+    if abs(car[0] - s_ego) > RESYNC_DISTANCE:
+        car[0], car[1], car[2] = s_ego, v_ego, 0.0
+    s, v = car[0], car[1]
+    stop_at = end
+    # traffic light: stop on red; on amber only when a comfortable stop is possible
+    stops_for_light = False
+    if light_distance < np.inf:
+        line = s_ego + light_distance - lim.stop_line_margin
+        rest = max(line - s, 1e-3)
+        comfortable = v * v <= 2.0 * lim.speed.max_decel * rest
+        possible = v * v <= 2.0 * lim.emergency_decel * rest
+        if (light_red and (possible or decided)) or (light_amber and (comfortable or decided)):
+            stops_for_light = True
+            stop_at = min(stop_at, line)
+    # a junction conflict where a priority foe comes: wait before it if braking can
+    if yield_distance < np.inf:
+        line = s_ego + yield_distance - lim.stop_line_margin
+        if v * v <= 2.0 * lim.emergency_decel * max(line - s, 1e-3):
+            stop_at = min(stop_at, line)
+    # leaders (ahead, and on the lane changed to, so the change merges behind them):
+    # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
+    followed = np.empty((2, 2))
+    n = 0
+    for gap, speed in ((leader_gap, leader_speed), (side_gap, side_speed)):
+        if gap < np.inf:
+            followed[n, 0] = s_ego + gap - lim.min_gap - lim.time_headway * speed
+            followed[n, 1] = speed
+            n += 1
+            if speed < 0.1:
+                stop_at = min(stop_at, s_ego + gap - lim.min_gap)
+    v_env, a_env, v_here = envelope_target(s_grid, cap, s, v, lim.horizon, stop_at,
+                                           followed[:n], 0.8 * lim.speed.max_decel,
+                                           preview_time(lim.speed))
+    # emergency: the reference is already faster than the envelope allows here
+    decel = lim.emergency_decel if v > v_here + 0.5 else lim.speed.max_decel
+    target[0], target[1], target[2], target[3] = v_env, a_env, stop_at, decel
+    return stops_for_light
+
+
+@njit(cache=True)
+def reference_car_step(car, target, s_grid, table, slip, limits, dt):
+    """The reference of the car ``car`` (s [m], v [m/s], a [m/s^2]) now, then advance it
+    by ``dt`` towards ``target`` (v_env, a_env, stop position [m], braking limit [m/s^2])."""
+    now = reference_point(s_grid, table, car[0], car[1], car[2], slip)
+    car[0], car[1], car[2] = advance(car[0], car[1], car[2], target[0], target[1],
+                                     target[2] - car[0], limits, dt, target[3])
+    return now
+
+
 class LocalPlanner:
-    """Owns the virtual reference car (s, v, a) along ``path``."""
+    """Owns the virtual reference car ``car`` = (s, v, a) along ``path``, and the
+    ``target`` it follows until the next update (see ``reference_car_step``)."""
 
     def __init__(self, path: ReferencePath, limits: PlannerLimits, slip: SteadySlip | None,
                  dt: float, s0: float = 0.0) -> None:
         self.path = path
         self.limits = limits
-        self.slip = slip
+        self.slip = slip or NO_SLIP
         self.dt = dt
-        self.s, self.v, self.a = s0, 0.0, 0.0
+        self.car = np.array([s0, 0.0, 0.0])
+        self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel])
         self._cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
-        self._s_grid = path.path.s
         self._stop_for_light = ""  # light we decided to stop for
-        self._target = (0.0, 0.0)  # (v_env, a_env) read at the last update
-        self.stop_at = float("inf")
-        self.emergency = False
+        self._fixed = (self.car, self.target, path.path.s, self._cap, limits, self.end)
+        self._plan = bind(plan_target, *self._fixed, 0.0, 0.0, np.inf, 0.0, np.inf, 0.0,
+                          np.inf, False, False, False, np.inf)
 
     @property
     def end(self) -> float:
         return self.path.length - self.limits.end_margin
 
     def update(self, s_ego: float, v_ego: float, traffic: Traffic) -> None:
-        """Replan the envelope for the next kinematic period."""
-        lim = self.limits
-        if abs(self.s - s_ego) > RESYNC_DISTANCE:
-            self.s, self.v, self.a = s_ego, v_ego, 0.0
-        stops = [self.end]
-        # traffic light: stop on red; on amber only when a comfortable stop is possible
-        if traffic.light_distance < float("inf"):
-            line = s_ego + traffic.light_distance - lim.stop_line_margin
-            state = traffic.light_state
-            rest = max(line - self.s, 0.0)
-            comfortable = self.v * self.v <= 2.0 * lim.speed.max_decel * max(rest, 1e-3)
-            possible = self.v * self.v <= 2.0 * lim.emergency_decel * max(rest, 1e-3)
-            decided = self._stop_for_light == traffic.light_id
-            if (state in "rR" and (possible or decided)) or (
-                    state in "yY" and (comfortable or decided)):
-                self._stop_for_light = traffic.light_id
-                stops.append(line)
-            else:
-                self._stop_for_light = ""
-        # a junction conflict where a priority foe comes: wait before it if braking can
-        if traffic.yield_distance < float("inf"):
-            line = s_ego + traffic.yield_distance - lim.stop_line_margin
-            if self.v * self.v <= 2.0 * lim.emergency_decel * max(line - self.s, 1e-3):
-                stops.append(line)
-        # leaders (ahead, and on the lane changed to, so the change merges behind them):
-        # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
-        followed = []
-        for gap, speed in ((traffic.leader_gap, traffic.leader_speed),
-                           (traffic.side_gap, traffic.side_speed)):
-            if gap < float("inf"):
-                followed.append((s_ego + gap - lim.min_gap - lim.time_headway * speed, speed))
-                if speed < 0.1:
-                    stops.append(s_ego + gap - lim.min_gap)
-        self.stop_at = min(stops)
-        lo = np.searchsorted(self._s_grid, self.s) - 1
-        hi = np.searchsorted(self._s_grid, self.s + lim.horizon) + 1
-        grid = self._s_grid[max(lo, 0):hi]
-        cap = self._cap[max(lo, 0):hi].copy()
-        cap[grid >= self.stop_at] = 0.0
-        decel = 0.8 * lim.speed.max_decel
-        for target, speed in followed:
-            follow2 = speed**2 + 2.0 * decel * (target - grid)
-            cap = np.minimum(cap, np.sqrt(np.maximum(follow2, 0.0)))
-        v2 = np.maximum(limit_backward(grid, cap * cap, decel), 0.0)
-        envelope = np.sqrt(v2)
-        accel = 0.5 * np.gradient(v2, grid) if len(grid) > 1 else np.zeros_like(grid)
-        # the envelope as the reference car will read it for the next kinematic period
-        self._target = read_envelope(grid, envelope, accel, self.s,
-                                     self.s + self.v * preview_time(lim.speed))
-        # emergency: the reference is already faster than the envelope allows here
-        self.emergency = self.v > float(np.interp(self.s, grid, envelope)) + 0.5
+        """Replan the envelope for the next kinematic period (``plan_target``)."""
+        state = traffic.light_state
+        stops = self._plan(
+            *self._fixed, s_ego, v_ego, traffic.leader_gap, traffic.leader_speed,
+            traffic.side_gap, traffic.side_speed, traffic.light_distance, state in ("r", "R"),
+            state in ("y", "Y"), traffic.light_id == self._stop_for_light,
+            traffic.yield_distance)
+        self._stop_for_light = traffic.light_id if stops else ""
 
     def step(self) -> ReferencePoint:
         """The reference now; then advance the reference car by one inner period."""
-        now = self.reference()
-        v_env, a_env = self._target
-        decel = self.limits.emergency_decel if self.emergency else None
-        self.s, self.v, self.a = advance(self.s, self.v, self.a, v_env, a_env,
-                                         self.stop_at - self.s, self.limits.speed, self.dt,
-                                         decel)
-        return now
+        return reference_car_step(self.car, self.target, self.path.path.s,
+                                  self.path.path.table, self.slip, self.limits.speed, self.dt)
 
-    def reference(self) -> ReferencePoint:
-        return reference_at(self.path.path, self.s, self.v, self.a, self.slip)

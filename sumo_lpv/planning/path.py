@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+
+from sumo_lpv.jit import bind
 
 
 @dataclass(frozen=True)
@@ -50,11 +52,9 @@ class Path:
         if not np.all(np.diff(self.s) > 0):
             raise ValueError("path arc length must increase strictly")
         self.curvature_rate = np.gradient(self.curvature, self.s)  # dkappa/ds, 1/m^2
-        # plain lists for the per-step lookups (numpy scalars are slow one at a time)
-        self._rows = list(zip(self.x.tolist(), self.y.tolist(), self.heading.tolist(),
-                              self.curvature.tolist(), self.curvature_rate.tolist(),
-                              strict=True))
-        self._s = self.s.tolist()
+        self.table = np.column_stack((self.x, self.y, self.heading, self.curvature,
+                                      self.curvature_rate))
+        self._project = None  # bound on first use (``sumo_lpv.jit``)
 
     @property
     def length(self) -> float:
@@ -89,28 +89,46 @@ class Path:
 
     def at(self, s: float) -> tuple[float, float, float, float, float]:
         """(x, y, heading, curvature, dcurvature/ds) at arc length ``s`` (clamped)."""
-        grid = self._s
-        s = min(max(s, grid[0]), grid[-1])
-        i = min(max(bisect.bisect_right(grid, s) - 1, 0), len(grid) - 2)
-        w = (s - grid[i]) / (grid[i + 1] - grid[i])
-        a, b = self._rows[i], self._rows[i + 1]
-        return tuple(p + w * (q - p) for p, q in zip(a, b, strict=True))
+        return path_point(self.s, self.table, s)
 
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
         """Arc length of the point of the path nearest to (x, y), searched near ``s_hint``."""
-        lo = int(np.clip(np.searchsorted(self.s, s_hint - window), 0, len(self.s) - 1))
-        hi = int(np.clip(np.searchsorted(self.s, s_hint + window), 0, len(self.s) - 1)) + 1
-        d2 = (self.x[lo:hi] - x) ** 2 + (self.y[lo:hi] - y) ** 2
-        i = lo + int(np.argmin(d2))
-        j = min(max(i, 1), len(self.s) - 2)
-        # refine on the segment before or after the nearest sample
-        best_s, best_d = self.s[i], d2[i - lo]
-        for a in (j - 1, j):
-            ax, ay = self.x[a], self.y[a]
-            bx, by = self.x[a + 1], self.y[a + 1]
-            vx, vy = bx - ax, by - ay
-            t = min(max(((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy), 0.0), 1.0)
-            d = (ax + t * vx - x) ** 2 + (ay + t * vy - y) ** 2
-            if d < best_d:
-                best_s, best_d = self.s[a] + t * (self.s[a + 1] - self.s[a]), d
-        return float(best_s)
+        if self._project is None:
+            self._project = bind(project_point, self.s, self.x, self.y, 0.0, 0.0, 0.0, 0.0)
+        return self._project(self.s, self.x, self.y, x, y, s_hint, window)
+
+
+@njit(cache=True)
+def path_point(grid, table, s):
+    """Row of ``table`` (x, y, heading, curvature, dcurvature/ds per sample of ``grid``)
+    interpolated linearly at arc length ``s`` (clamped to the path)."""
+    s = min(max(s, grid[0]), grid[-1])
+    i = min(max(np.searchsorted(grid, s, side="right") - 1, 0), len(grid) - 2)
+    w = (s - grid[i]) / (grid[i + 1] - grid[i])
+    p, q = table[i], table[i + 1]
+    return (p[0] + w * (q[0] - p[0]), p[1] + w * (q[1] - p[1]), p[2] + w * (q[2] - p[2]),
+            p[3] + w * (q[3] - p[3]), p[4] + w * (q[4] - p[4]))
+
+
+@njit(cache=True)
+def project_point(grid, px, py, x, y, s_hint, window):
+    """Arc length of the point of the polyline (px, py) at ``grid`` nearest to (x, y),
+    searched within ``window`` m of ``s_hint``."""
+    n = len(grid)
+    lo = min(max(np.searchsorted(grid, s_hint - window), 0), n - 1)
+    hi = min(max(np.searchsorted(grid, s_hint + window), 0), n - 1) + 1
+    i, best_d = lo, np.inf
+    for k in range(lo, hi):
+        d = (px[k] - x) ** 2 + (py[k] - y) ** 2
+        if d < best_d:
+            i, best_d = k, d
+    best_s = grid[i]
+    j = min(max(i, 1), n - 2)
+    # refine on the segment before or after the nearest sample
+    for a in (j - 1, j):
+        vx, vy = px[a + 1] - px[a], py[a + 1] - py[a]
+        t = min(max(((x - px[a]) * vx + (y - py[a]) * vy) / (vx * vx + vy * vy), 0.0), 1.0)
+        d = (px[a] + t * vx - x) ** 2 + (py[a] + t * vy - y) ** 2
+        if d < best_d:
+            best_s, best_d = grid[a] + t * (grid[a + 1] - grid[a]), d
+    return best_s

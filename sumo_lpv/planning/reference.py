@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from sumo_lpv.planning.path import Path
-from sumo_lpv.planning.slip import SteadySlip
+from numba import njit
+
+from sumo_lpv.planning.path import Path, path_point
+from sumo_lpv.planning.slip import NO_SLIP, SteadySlip, steady_slip, steady_slip_rate
 
 
 class ReferencePoint(NamedTuple):
@@ -20,16 +22,20 @@ class ReferencePoint(NamedTuple):
     curvature: float = 0.0
 
 
+@njit(cache=True)
+def reference_point(grid, table, s, v, a, slip):
+    """``reference_at`` on a path's arrays (``Path.s``, ``Path.table``)."""
+    x, y, heading, kappa, dkappa = path_point(grid, table, s)
+    return ReferencePoint(x, y, heading - steady_slip(slip, v, kappa), v,
+                          v * kappa - steady_slip_rate(slip, v, a, kappa, dkappa), a, kappa)
+
+
 def reference_at(path: Path, s: float, v: float, a: float,
                  slip: SteadySlip | None) -> ReferencePoint:
     """The reference at arc length ``s`` with speed ``v``, acceleration ``a``.
 
     With a slip model the yaw is the path heading minus the steady-state sideslip and the
-    yaw rate is the derivative of that yaw (``sumo_lpv.planning.slip``).
+    yaw rate is the derivative of that yaw (``sumo_lpv.planning.slip``); without one, the
+    path heading and v kappa.
     """
-    x, y, heading, kappa, dkappa = path.at(s)
-    yaw, yaw_rate = heading, v * kappa
-    if slip is not None:
-        yaw -= slip.slip(v, kappa)
-        yaw_rate -= slip.slip_rate(v, a, kappa, dkappa)
-    return ReferencePoint(x, y, yaw, v, yaw_rate, a, kappa)
+    return reference_point(path.s, path.table, s, v, a, slip or NO_SLIP)

@@ -8,7 +8,9 @@ and curvature are taken from the smoothed line.
 
 from __future__ import annotations
 
+import bisect
 import math
+from typing import NamedTuple
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
@@ -16,24 +18,35 @@ from scipy.ndimage import gaussian_filter1d
 from sumo_lpv.planning.path import Path
 
 
+class StopLine(NamedTuple):
+    """Where the path meets a traffic signal: arc length [m], signal ID and link index."""
+
+    s: float
+    signal: str
+    link: int
+
+
 class ReferencePath:
-    """Path plus, per sample, the speed limit [m/s], a label (edge ID, lane index) and the
-    junction it crosses ("" outside junctions).
+    """Path plus, per sample, the speed limit [m/s] and a label (edge ID, lane index), and
+    the stop lines of the signals it passes.
 
     Where the smoothed line still bends more sharply than ``max_curvature`` [1/m] (the
     car's steering limit), it is smoothed more there, repeatedly, until it does not.
     """
 
     def __init__(self, points: np.ndarray, speed_limits: np.ndarray, edges: tuple[str, ...],
-                 lanes: tuple[int, ...], junctions: tuple[str, ...] | None = None,
-                 smoothing: float = 2.0, max_curvature: float = float("inf"),
-                 spacing: float = 0.25) -> None:
+                 lanes: tuple[int, ...], signals: tuple[int, ...] | None = None,
+                 lights: tuple[tuple[str, int], ...] = (), smoothing: float = 2.0,
+                 max_curvature: float = float("inf"), spacing: float = 0.25) -> None:
+        """``signals`` (per point) index ``lights`` (signal ID, link index) from each stop
+        line on, -1 elsewhere."""
         pts = np.asarray(points, dtype=float)
-        seg = np.hypot(*np.diff(pts, axis=0).T)
-        keep = np.concatenate(([True], seg > 1e-9))
+        seg_all = np.hypot(*np.diff(pts, axis=0).T)
+        s_all = np.concatenate(([0.0], np.cumsum(seg_all)))  # of every point given
+        keep = np.concatenate(([True], seg_all > 1e-9))
         pts, limits = pts[keep], np.asarray(speed_limits, dtype=float)[keep]
         idx = np.flatnonzero(keep)
-        s_raw = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))))
+        s_raw = s_all[keep]
         n = max(2, math.ceil(s_raw[-1] / spacing) + 1)
         s = np.linspace(0.0, s_raw[-1], n)
         x = np.interp(s, s_raw, pts[:, 0])
@@ -55,42 +68,28 @@ class ReferencePath:
         # arc length of the smoothed line itself
         s_smooth = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
         self.path = Path(s_smooth, xs, ys, heading, curvature)
+        self.length = self.path.length  # m
+        self._s = s_smooth.tolist()  # for the per-step label lookups
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)
         self.speed_limits = limits[nearest]
-        self._edges = [edges[idx[i]] for i in nearest]
-        self._lanes = [lanes[idx[i]] for i in nearest]
-        marks = junctions or ("",) * len(edges)
-        self._junctions = [marks[idx[i]] for i in nearest]
-        self._junction_entries = []
-        previous = ""
-        for k, i in enumerate(nearest):
-            junction = marks[idx[i]]
-            if junction and junction != previous:
-                self._junction_entries.append((float(s_smooth[k]), junction))
-            previous = junction
+        self._labels = [(edges[idx[i]], lanes[idx[i]]) for i in nearest]
+        # a stop line is the last point before a run of points carrying a signal
+        marks = (-1,) * len(s_all) if signals is None else signals
+        self.stop_lines: list[StopLine] = []
+        for j, mark in enumerate(marks):
+            if mark >= 0 and (j == 0 or marks[j - 1] != mark):
+                at = float(np.interp(s_all[max(j - 1, 0)], s, s_smooth))
+                self.stop_lines.append(StopLine(at, *lights[mark]))
+        self._stop_s = [line.s for line in self.stop_lines]
 
-    def junction_at(self, s: float) -> str:
-        """The junction the path crosses at ``s``, "" outside junctions."""
-        return self._junctions[self._index(s)]
-
-    def junction_entry(self, junction: str, after: float) -> float | None:
-        """Arc length where the path enters ``junction`` (its stop line) after ``after``."""
-        for s, name in self._junction_entries:
-            if s > after and name == junction:
-                return s
-        return None
-
-    @property
-    def length(self) -> float:
-        return self.path.length
-
-    def _index(self, s: float) -> int:
-        return int(np.clip(np.searchsorted(self.path.s, s), 0, len(self.path.s) - 1))
+    def stop_line_after(self, s: float) -> StopLine | None:
+        """The first stop line beyond arc length ``s``, if any."""
+        i = bisect.bisect_right(self._stop_s, s)
+        return self.stop_lines[i] if i < len(self.stop_lines) else None
 
     def label(self, s: float) -> tuple[str, int]:
         """(edge ID, lane index) at arc length ``s``."""
-        i = self._index(s)
-        return self._edges[i], self._lanes[i]
+        return self._labels[min(bisect.bisect_left(self._s, s), len(self._s) - 1)]
 
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
         """Arc length of the path point nearest to (x, y), searched near ``s_hint``."""

@@ -10,13 +10,14 @@ would contradict the reference yaw wherever the slip changes. So the references 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
+
+from numba import njit
 
 from sumo_lpv.vehicle.params import VehicleParams
 
 
-@dataclass(frozen=True)
-class SteadySlip:
+class SteadySlip(NamedTuple):
     """alpha_ss(v, kappa) = kappa (b - c v^2); b in m, c in s^2/m."""
 
     b: float
@@ -27,12 +28,19 @@ class SteadySlip:
         return cls(params.b, params.mass * params.a / (params.wheelbase
                                                       * params.cornering_stiffness))
 
-    def slip(self, speed: float, curvature: float) -> float:
-        """alpha_ss in rad at ``speed`` m/s on ``curvature`` 1/m."""
-        return curvature * (self.b - self.c * speed * speed)
 
-    def slip_rate(self, speed: float, accel: float, curvature: float,
-                  curvature_rate: float) -> float:
-        """d(alpha_ss)/dt in rad/s, with dkappa/dt = v dkappa/ds."""
-        return (speed * curvature_rate * (self.b - self.c * speed * speed)
-                - 2.0 * self.c * speed * accel * curvature)
+NO_SLIP = SteadySlip(0.0, 0.0)
+"""References along the path heading, with yaw rate v kappa."""
+
+
+@njit(cache=True)
+def steady_slip(slip, speed, curvature):
+    """alpha_ss in rad at ``speed`` m/s on ``curvature`` 1/m."""
+    return curvature * (slip.b - slip.c * speed * speed)
+
+
+@njit(cache=True)
+def steady_slip_rate(slip, speed, accel, curvature, curvature_rate):
+    """d(alpha_ss)/dt in rad/s, with dkappa/dt = v dkappa/ds."""
+    return (speed * curvature_rate * (slip.b - slip.c * speed * speed)
+            - 2.0 * slip.c * speed * accel * curvature)

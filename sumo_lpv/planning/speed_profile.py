@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from sumo_lpv.planning.path import Path
 
 
-@dataclass(frozen=True)
-class SpeedLimits:
+class SpeedLimits(NamedTuple):
     """Limits of the reference (SI units)."""
 
     max_speed: float = 8.33  # m/s
@@ -56,9 +57,9 @@ STOP_ENGAGE = 0.25
 """Share of the braking limit at which a reference starts gliding to a stop point."""
 
 
+@njit(cache=True)
 def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: float,
-            limits: SpeedLimits, dt: float, max_decel: float | None = None,
-            ) -> tuple[float, float, float]:
+            limits: SpeedLimits, dt: float, decel: float) -> tuple[float, float, float]:
     """One jerk-limited step of a reference that tracks an envelope; returns (s, v, a).
 
     a_des = a_env + speed_gain (v_env - v), with a_env (the envelope's own acceleration,
@@ -67,9 +68,9 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     finite and the constant deceleration that stops exactly there, v^2 / (2 rest), exceeds
     ``STOP_ENGAGE`` of the braking limit, that deceleration is used instead (or less
     acceleration, never more), so the car glides to rest at the point instead of speeding
-    towards it and braking late. ``max_decel`` overrides ``limits.max_decel`` (emergency braking).
+    towards it and braking late. ``decel`` [m/s^2] bounds the braking: ``limits.max_decel``,
+    or more in an emergency.
     """
-    decel = limits.max_decel if max_decel is None else max_decel
     if a_env < 0.0 and v_env > 1e-3:
         a_env *= min(v / v_env, 1.0)
     a_des = a_env + limits.speed_gain * (v_env - v)
@@ -87,26 +88,62 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     return s_next, v_next, a
 
 
-def read_envelope(grid: np.ndarray, envelope: np.ndarray, accel: np.ndarray, s: float,
+@njit(cache=True)
+def _speed_accel_at(grid, v2, i):
+    """Envelope speed sqrt(v2) [m/s] and its acceleration d(v^2/2)/ds [m/s^2] at sample i
+    (the derivative as ``numpy.gradient`` takes it: second order inside, first at the ends)."""
+    n = len(grid)
+    if n < 2:
+        return math.sqrt(v2[i]), 0.0
+    if i == 0:
+        slope = (v2[1] - v2[0]) / (grid[1] - grid[0])
+    elif i == n - 1:
+        slope = (v2[n - 1] - v2[n - 2]) / (grid[n - 1] - grid[n - 2])
+    else:
+        h1, h2 = grid[i] - grid[i - 1], grid[i + 1] - grid[i]
+        slope = (-h2 / (h1 * (h1 + h2)) * v2[i - 1] + (h2 - h1) / (h1 * h2) * v2[i]
+                 + h1 / (h2 * (h1 + h2)) * v2[i + 1])
+    return math.sqrt(v2[i]), 0.5 * slope
+
+
+@njit(cache=True)
+def envelope_at(grid, v2, s):
+    """(speed [m/s], acceleration [m/s^2]) of the envelope given as v^2 at ``grid``,
+    interpolated linearly at ``s`` (held beyond the ends); see ``_speed_accel_at``."""
+    n = len(grid)
+    if s <= grid[0]:
+        return _speed_accel_at(grid, v2, 0)
+    if s >= grid[n - 1]:
+        return _speed_accel_at(grid, v2, n - 1)
+    j = np.searchsorted(grid, s, side="right") - 1
+    w = (s - grid[j]) / (grid[j + 1] - grid[j])
+    v0, a0 = _speed_accel_at(grid, v2, j)
+    v1, a1 = _speed_accel_at(grid, v2, j + 1)
+    return v0 + w * (v1 - v0), a0 + w * (a1 - a0)
+
+
+@njit(cache=True)
+def read_envelope(grid: np.ndarray, v2: np.ndarray, s: float,
                   s_preview: float) -> tuple[float, float]:
-    """(v_env, a_env): the lowest envelope speed between ``s`` and ``s_preview`` and the
-    envelope's acceleration there. Reading the minimum, not the value at the preview
-    point, keeps a car in a tight curve from speeding up for the straight after it."""
-    lo = int(np.searchsorted(grid, s))
-    hi = int(np.searchsorted(grid, s_preview, side="right"))
-    v_here = float(np.interp(s, grid, envelope))
-    a_here = float(np.interp(s, grid, accel))
+    """(v_env, a_env) of the envelope given as v^2 [m^2/s^2] at ``grid``: the lowest
+    envelope speed between ``s`` and ``s_preview`` and the envelope's acceleration
+    d(v^2/2)/ds there. Reading the minimum, not the value at the preview point, keeps a car
+    in a tight curve from speeding up for the straight after it."""
+    lo = np.searchsorted(grid, s)
+    hi = np.searchsorted(grid, s_preview, side="right")
+    v, a = envelope_at(grid, v2, s)
+    v_p, a_p = envelope_at(grid, v2, s_preview)
     if hi <= lo:
-        v_p = float(np.interp(s_preview, grid, envelope))
-        return (v_p, float(np.interp(s_preview, grid, accel))) if v_p < v_here \
-            else (v_here, a_here)
-    k = lo + int(np.argmin(envelope[lo:hi]))
-    v_p = float(np.interp(s_preview, grid, envelope))
-    best = min((v_here, a_here), (float(envelope[k]), float(accel[k])),
-               (v_p, float(np.interp(s_preview, grid, accel))))
-    return best
+        return (v_p, a_p) if v_p < v else (v, a)
+    v_k, a_k = _speed_accel_at(grid, v2, lo + np.argmin(v2[lo:hi]))
+    if v_k < v or (v_k == v and a_k < a):
+        v, a = v_k, a_k
+    if v_p < v or (v_p == v and a_p < a):
+        v, a = v_p, a_p
+    return v, a
 
 
+@njit(cache=True)
 def preview_time(limits: SpeedLimits) -> float:
     """t_p = (max_accel + max_decel) / (2 max_jerk): the time the jerk limit needs to turn
     acceleration into braking; envelopes are read v t_p ahead."""
@@ -119,7 +156,7 @@ def follow_envelope(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Jerk-limited motion from rest along ``envelope(s)`` (see ``advance``) to a stop at
     the end of the grid; returns t, s, v, a arrays ending ``dwell_s`` seconds after it."""
-    accel = 0.5 * np.gradient(envelope**2, s_grid)
+    v2 = envelope**2
     s, v, a = float(s_grid[0]), 0.0, 0.0
     end = float(s_grid[-1])
     preview = preview_time(limits)
@@ -128,8 +165,8 @@ def follow_envelope(
     while stopped_for < dwell_s:
         if len(ss) > 10**7:
             raise RuntimeError("speed profile does not reach the end of the path")
-        v_env, a_env = read_envelope(s_grid, envelope, accel, s, s + v * preview)
-        s, v, a = advance(s, v, a, v_env, a_env, end - s, limits, dt)
+        v_env, a_env = read_envelope(s_grid, v2, s, s + v * preview)
+        s, v, a = advance(s, v, a, v_env, a_env, end - s, limits, dt, limits.max_decel)
         s = min(s, end)
         if v == 0.0 and end - s < 0.05:
             stopped_for = max(stopped_for, 0.0) + dt

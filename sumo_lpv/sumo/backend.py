@@ -8,8 +8,7 @@ positions and navigation degrees happens here, in ``ApiBackend``.
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.conventions import (
@@ -29,16 +28,7 @@ FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lan
 YIELD_WINDOW = 4.0  # s: a priority foe arriving within this is waited for
 
 
-@dataclass(frozen=True)
-class TlsAhead:
-    tls_id: str
-    link_index: int
-    distance: float  # m, front bumper to the stop line
-    state: str  # one of SUMO's link states: r, y, g, G, ...
-
-
-@dataclass(frozen=True)
-class Surroundings:
+class Surroundings(NamedTuple):
     """What the ego's planner needs from SUMO at one step."""
 
     edge: str
@@ -47,7 +37,6 @@ class Surroundings:
     leader_id: str  # "" when there is none within the look-ahead
     leader_gap: float  # m, ego front bumper to leader rear bumper
     leader_speed: float  # m/s
-    next_tls: TlsAhead | None
     side_gap: float = float("inf")  # m, to the leader on the lane the ego changes to
     side_speed: float = 0.0  # m/s
     yield_distance: float = float("inf")  # m, front bumper to the conflict point of a
@@ -90,6 +79,7 @@ class ApiBackend:
         self.api = module
         self.gui = gui
         self.offset = cog_to_front
+        self._min_gaps: dict[str, float] = {}  # of the vehicles taken control of
 
     def start(self, args: list[str]) -> None:
         binary = binaries.binary("sumo-gui" if self.gui else "sumo")
@@ -129,11 +119,16 @@ class ApiBackend:
                              departLane="best", departPos="base", departSpeed="0")
 
     def has_vehicle(self, vehicle_id: str) -> bool:
-        return vehicle_id in self.api.vehicle.getIDList()
+        """In the network now (inserted, and neither arrived nor removed)."""
+        try:
+            return self.api.vehicle.getRoadID(vehicle_id) != ""  # "" while pending
+        except self.api.TraCIException:
+            return False
 
     def take_control(self, vehicle_id: str) -> None:
         self.api.vehicle.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
         self.api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
+        self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
 
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
@@ -151,33 +146,33 @@ class ApiBackend:
 
     def surroundings(self, vehicle_id: str, look_ahead: float,
                      change_side: int = 0) -> Surroundings:
-        """Leader, next light and, when ``change_side`` is +1 (left) or -1 (right), the
+        """Leader, priority foes and, when ``change_side`` is +1 (left) or -1 (right), the
         nearest leader on that neighbouring lane (its gap is negative when alongside)."""
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
         leader_id, gap, leader_speed = "", float("inf"), 0.0
         if leader and leader[0]:
             leader_id = leader[0]
-            gap = float(leader[1]) + v.getMinGap(vehicle_id)
+            min_gap = self._min_gaps.get(vehicle_id)
+            gap = float(leader[1]) + (v.getMinGap(vehicle_id) if min_gap is None else min_gap)
             leader_speed = float(v.getSpeed(leader_id))
         side_gap, side_speed = float("inf"), 0.0
         if change_side:
             side_gap, side_speed = self._target_lane_constraint(vehicle_id, change_side)
-        speed = float(v.getSpeed(vehicle_id))
-        yield_distance = min(
-            (float(ego_dist) for foe, ego_dist, foe_dist, _, _, _, _, ego_response, _
-             in v.getJunctionFoes(vehicle_id, look_ahead)
-             if ego_response and ego_dist > 0.0
-             and foe_dist / max(float(v.getSpeed(foe)), 0.5) < YIELD_WINDOW
-             and ego_dist / max(speed, 0.5) < YIELD_WINDOW + 4.0),
-            default=float("inf"),
-        )
-        tls = v.getNextTLS(vehicle_id)
-        ahead = TlsAhead(tls[0][0], int(tls[0][1]), float(tls[0][2]), tls[0][3]) if tls else None
+        yield_distance = float("inf")
+        foes = v.getJunctionFoes(vehicle_id, look_ahead)
+        if foes:
+            speed = max(float(v.getSpeed(vehicle_id)), 0.5)
+            for foe, ego_dist, foe_dist, _, _, _, _, ego_response, _ in foes:
+                if (ego_response and 0.0 < ego_dist < yield_distance
+                        and foe_dist / max(float(v.getSpeed(foe)), 0.5) < YIELD_WINDOW
+                        and ego_dist / speed < YIELD_WINDOW + 4.0):
+                    yield_distance = float(ego_dist)
+        edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")  # lane IDs are edge_index
         return Surroundings(
-            edge=v.getRoadID(vehicle_id), lane_index=int(v.getLaneIndex(vehicle_id)),
+            edge=edge, lane_index=int(lane) if lane else -1,
             lateral_offset=float(v.getLateralLanePosition(vehicle_id)),
-            leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed, next_tls=ahead,
+            leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed,
             side_gap=side_gap, side_speed=side_speed, yield_distance=yield_distance,
         )
 

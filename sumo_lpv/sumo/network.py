@@ -3,7 +3,10 @@
 The centre-line runs through the lanes and the internal junction lanes of the route. Lanes
 are chosen backwards so that consecutive connections share a lane; where the route needs
 another lane, the line moves across smoothly (a lane change over up to ``LANE_CHANGE_LENGTH``
-metres of the edge), never with a lateral jump.
+metres of the edge), never with a lateral jump. Where a traffic light controls the
+connection into the next edge, the points from the stop line on carry that signal
+(traffic-light ID and link index), so the ego finds its stop lines and its signal states on
+its own path.
 """
 
 from __future__ import annotations
@@ -52,7 +55,8 @@ class Centerline:
     speed_limits: np.ndarray  # (N,) m/s
     edges: tuple[str, ...]  # (N,) edge or internal edge ID
     lanes: tuple[int, ...]  # (N,) lane index
-    junctions: tuple[str, ...]  # (N,) junction ID on internal lanes, "" elsewhere
+    signals: tuple[int, ...]  # (N,) index into ``lights`` from a stop line on, -1 elsewhere
+    lights: tuple[tuple[str, int], ...]  # (traffic-light ID, link index) per signal passed
 
 
 def check_route(net, edges: list[str]) -> None:
@@ -162,38 +166,42 @@ def route_centerline(net, edges: list[str], spacing: float = 0.5) -> Centerline:
     """The centre-line of ``edges`` through lanes and internal lanes (see module doc)."""
     check_route(net, edges)
     lanes = choose_lanes(net, edges)
-    points, speeds, edge_ids, lane_ids, junction_ids = [], [], [], [], []
+    points, speeds, edge_ids, lane_ids, signals, lights = [], [], [], [], [], []
 
-    def add(pts: np.ndarray, lane) -> None:
+    def add(pts: np.ndarray, lane, signal: int = -1) -> None:
         if points and np.hypot(*(pts[0] - points[-1][-1])) < 1e-6:
             pts = pts[1:]
         if len(pts):
             points.append(pts)
             speeds.append(np.full(len(pts), lane.getSpeed()))
-            edge = lane.getEdge()
-            edge_ids.extend([edge.getID()] * len(pts))
+            edge_ids.extend([lane.getEdge().getID()] * len(pts))
             lane_ids.extend([lane.getIndex()] * len(pts))
-            junction = edge.getFromNode().getID() if edge.getFunction() == "internal" else ""
-            junction_ids.extend([junction] * len(pts))
+            signals.extend([signal] * len(pts))
+
+    signal = -1  # the signal of the connection just taken, for the lanes behind its stop line
 
     for k, edge_id in enumerate(edges):
         edge = net.getEdge(edge_id)
         entry, exit_lane = lanes[k]
         lane_in, lane_out = edge.getLane(entry), edge.getLane(exit_lane)
         if entry == exit_lane:
-            add(_resample(lane_in.getShape(), spacing), lane_in)
+            add(_resample(lane_in.getShape(), spacing), lane_in, signal)
         else:
-            add(_lane_change(lane_in.getShape(), lane_out.getShape(), spacing), lane_out)
+            add(_lane_change(lane_in.getShape(), lane_out.getShape(), spacing), lane_out, signal)
         if k + 1 == len(edges):
             break
         entry_next = lanes[k + 1][0]
         conn = next(c for c in _connections(net, edge_id, edges[k + 1])
                     if c.getFromLane().getIndex() == exit_lane
                     and c.getToLane().getIndex() == entry_next)
+        signal = -1
+        if conn.getTLSID():
+            lights.append((conn.getTLSID(), conn.getTLLinkIndex()))
+            signal = len(lights) - 1
         via = conn.getViaLaneID()
         while via:
             lane = net.getLane(via)
-            add(_resample(lane.getShape(), spacing), lane)
+            add(_resample(lane.getShape(), spacing), lane, signal)
             nxt = [o for o in lane.getOutgoing() if o.getToLane().getEdge().getFunction()
                    == "internal" or o.getToLane().getID() == conn.getToLane().getID()]
             via = ""
@@ -203,5 +211,7 @@ def route_centerline(net, edges: list[str], spacing: float = 0.5) -> Centerline:
                     via = to.getID()
                 elif o.getViaLaneID():
                     via = o.getViaLaneID()
+        if conn.getViaLaneID():
+            signal = -1  # the junction's own lanes carried it
     return Centerline(np.vstack(points), np.concatenate(speeds), tuple(edge_ids),
-                      tuple(lane_ids), tuple(junction_ids))
+                      tuple(lane_ids), tuple(signals), tuple(lights))

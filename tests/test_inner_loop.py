@@ -1,0 +1,122 @@
+"""The compiled inner loop, the planner's envelope and the trajectory writer."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+from numba import njit
+
+from sumo_lpv.config import PlannerConfig
+from sumo_lpv.control.cascade import LPVCascade
+from sumo_lpv.ego import planner_limits
+from sumo_lpv.inner_loop import InnerLoop
+from sumo_lpv.jit import bind
+from sumo_lpv.outputs import TRAJECTORY_COLUMNS, TrajectoryWriter
+from sumo_lpv.planning.local_planner import (
+    LocalPlanner,
+    Traffic,
+    envelope_target,
+)
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.synthetic import paper_circuit
+from sumo_lpv.vehicle import BicyclePlant, VehicleState
+
+
+def _setup():
+    controller = LPVCascade()
+    circuit = paper_circuit()
+    n = len(circuit.s) // 2  # the first half: curves, the S-bend, no closing point
+    path = ReferencePath(np.column_stack([circuit.x[:n], circuit.y[:n]]), np.full(n, 8.33),
+                         ("e",) * n, (0,) * n)
+    planner = LocalPlanner(path, planner_limits(PlannerConfig()), SteadySlip.of(
+        controller.params), controller.sample_time_s)
+    x, y, heading, _, _ = path.path.at(0.0)
+    plant = BicyclePlant(controller.params, VehicleState(x, y, heading))
+    return controller, path, planner, plant
+
+
+def test_compiled_inner_loop_matches_the_same_loop_in_python():
+    """InnerLoop's compiled loop for the cascade against planner.step, controller.step and
+    plant.step called one by one from Python: the same numbers."""
+    compiled, python = _setup(), _setup()
+    traffic = Traffic(leader_gap=60.0, leader_speed=4.0)
+    logs = {}
+    for name, (controller, path, planner, plant) in (("compiled", compiled),
+                                                      ("python", python)):
+        rows = []
+        s = 0.0
+        inner = InnerLoop(planner, controller, plant, 10)
+        for _ in range(400):  # 40 s: starts, follows the leader, curves
+            planner.update(s, float(plant.x[3]), traffic)
+            log = inner.log
+            if name == "compiled":
+                inner.run(10)
+            else:
+                for k in range(10):
+                    ref = planner.step()
+                    state = plant.state
+                    force, steer = controller.step(state, ref)
+                    log[k, :8] = (*state, force, steer)
+                    log[k, 8:13] = (ref.x, ref.y, ref.yaw, ref.speed, ref.yaw_rate)
+                    plant.step(force, steer, controller.sample_time_s)
+            rows.append(log[:, :13].copy())
+            s = path.project(plant.x[0], plant.x[1], s)
+        logs[name] = np.vstack(rows)
+        assert plant.x[3] > 3.0  # it drove
+    np.testing.assert_allclose(logs["compiled"], logs["python"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(compiled[3].x, python[3].x, rtol=0, atol=1e-9)
+
+
+@njit(cache=False)
+def _scaled_sum(a, factor):
+    return a.sum() * factor
+
+
+def test_bound_entry_point_gives_the_dispatcher_results():
+    floats = np.arange(4.0)
+    entry = bind(_scaled_sum, floats, 2.0)
+    assert entry is not _scaled_sum  # numba's entry point, not the fallback
+    assert entry(floats, 2.0) == _scaled_sum(floats, 2.0) == 12.0
+    assert entry(np.arange(6.0), 0.5) == 7.5
+
+
+def test_envelope_reaches_a_stop_between_grid_points_exactly():
+    grid = np.arange(0.0, 300.0, 1.0)
+    cap = np.full(len(grid), 10.0)
+    decel, stop = 1.2, 100.4
+    for s in (20.0, 60.0, 95.0, 99.9):
+        v_here = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
+                                 0.0)[2]
+        allowed = np.sqrt(2.0 * decel * (stop - s))
+        assert v_here <= min(10.0, allowed) + 1e-9
+        assert v_here >= min(10.0, np.sqrt(2.0 * decel * (stop - np.ceil(s)))) - 1e-9
+    _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, np.zeros((0, 2)),
+                                   decel, 0.0)
+    assert beyond == 0.0
+
+
+def test_trajectory_writer_formats_and_quotes(tmp_path):
+    writer = TrajectoryWriter(tmp_path / "t.csv")
+    row = (0.1, *range(16), "edge,1", 2, 'veh"7', float("inf"), "G")
+    writer.write(tuple(float(v) if isinstance(v, int) and i < 17 else v
+                       for i, v in enumerate(row)))
+    writer.close()
+    with open(tmp_path / "t.csv", newline="") as f:
+        header, values = list(csv.reader(f))
+    assert tuple(header) == TRAJECTORY_COLUMNS
+    assert values[:3] == ["0.100000", "0.000000", "1.000000"]
+    assert values[17:] == ["edge,1", "2", 'veh"7', "", "G"]
+
+
+@pytest.mark.parametrize("gap", [float("inf"), 25.0])
+def test_planner_stops_for_a_red_light_ahead(gap):
+    planner = _setup()[2]
+    planner.car[:] = (50.0, 6.0, 0.0)
+    planner.update(50.0, 6.0, Traffic(leader_gap=gap, leader_speed=6.0, light_distance=40.0,
+                                      light_state="r", light_id="J"))
+    assert planner.target[2] == pytest.approx(50.0 + 40.0 - planner.limits.stop_line_margin)
+    planner.update(50.0, 6.0, Traffic(leader_gap=gap, leader_speed=6.0))
+    assert planner.target[2] == pytest.approx(planner.end)
