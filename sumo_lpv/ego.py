@@ -133,7 +133,7 @@ class EgoDriver:
         backend.place(self.vehicle_id, x, y, yaw, speed, edge, lane)
         passed_red = ran_red(backend, self._light, light)
         self._light = light
-        off_lane = abs(sur.lateral_offset) > OFF_LANE and sur.edge[:1] != ":"
+        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
         return StepRecord(rows, distance, passed_red, off_lane)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,

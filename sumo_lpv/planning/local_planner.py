@@ -25,6 +25,7 @@ from sumo_lpv.planning.speed_profile import (
     SpeedLimits,
     advance,
     envelope_at,
+    limit_backward,
     preview_time,
     read_envelope,
     speed_limit,
@@ -65,23 +66,20 @@ def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, previe
     ``cap`` is the speed cap per point of ``s_grid``; the envelope stops at ``stop_at``
     (v^2 <= 2 decel (stop_at - s), exact between grid points), reaches each ``followed``
     (target position [m], speed [m/s]) row's speed at its position and can slow down with
-    ``decel`` for all of that (one backward pass, as ``limit_backward``). Returns (v_env,
-    a_env) as the car reads it ``v preview`` m ahead (``read_envelope``), and the envelope
-    speed at ``s``.
+    ``decel`` for all of that (``limit_backward``). Returns (v_env, a_env) as the car reads
+    it ``v preview`` m ahead (``read_envelope``), and the envelope speed at ``s``.
     """
     lo = max(np.searchsorted(s_grid, s) - 1, 0)
     hi = min(np.searchsorted(s_grid, s + horizon) + 1, len(s_grid))
     grid = s_grid[lo:hi]
-    v2 = np.empty(hi - lo)
-    lowest = np.inf
-    for i in range(hi - lo - 1, -1, -1):
+    bound = np.empty(hi - lo)
+    for i in range(hi - lo):
         x = grid[i]
-        bound = min(cap[lo + i] * cap[lo + i], 2.0 * decel * max(stop_at - x, 0.0))
+        bound[i] = min(cap[lo + i] * cap[lo + i], 2.0 * decel * max(stop_at - x, 0.0))
         for j in range(followed.shape[0]):
             target, speed = followed[j, 0], followed[j, 1]
-            bound = min(bound, max(speed * speed + 2.0 * decel * (target - x), 0.0))
-        lowest = min(lowest, bound + 2.0 * decel * x)
-        v2[i] = max(lowest - 2.0 * decel * x, 0.0)
+            bound[i] = min(bound[i], max(speed * speed + 2.0 * decel * (target - x), 0.0))
+    v2 = np.maximum(limit_backward(grid, bound, decel), 0.0)
     v_env, a_env = read_envelope(grid, v2, s, s + v * preview)
     return v_env, a_env, envelope_at(grid, v2, s)[0]
 

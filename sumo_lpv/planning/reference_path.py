@@ -95,6 +95,7 @@ class ReferencePath:
         """Arc length of the path point nearest to (x, y), searched near ``s_hint``."""
         return self.path.project(x, y, s_hint, window)
 
+
 def _smooth(x, y, s, sigma, ramp):
     xs = ramp * gaussian_filter1d(x, sigma, mode="nearest") + (1 - ramp) * x
     ys = ramp * gaussian_filter1d(y, sigma, mode="nearest") + (1 - ramp) * y

@@ -40,11 +40,16 @@ def speed_envelope(s: np.ndarray, cap: np.ndarray, accel: float, decel: float,
     return np.sqrt(limit_forward(s, limit_backward(s, v2, decel), accel))
 
 
+@njit(cache=True)
 def limit_backward(s: np.ndarray, v2: np.ndarray, decel: float) -> np.ndarray:
     """v^2 lowered so that every point can slow down with ``decel`` for all that follows:
     v2_i = min over j >= i of (v2_j + 2 decel (s_j - s_i)), a reversed running minimum."""
-    shifted = v2 + 2.0 * decel * s
-    return np.minimum.accumulate(shifted[::-1])[::-1] - 2.0 * decel * s
+    out = np.empty(len(v2))
+    lowest = np.inf
+    for i in range(len(v2) - 1, -1, -1):
+        lowest = min(lowest, v2[i] + 2.0 * decel * s[i])
+        out[i] = lowest - 2.0 * decel * s[i]
+    return out
 
 
 def limit_forward(s: np.ndarray, v2: np.ndarray, accel: float) -> np.ndarray:

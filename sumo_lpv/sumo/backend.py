@@ -60,6 +60,13 @@ class SumoBackend(Protocol):
     def surroundings(self, vehicle_id: str, look_ahead: float,
                      change_side: int = 0) -> Surroundings: ...
     def collisions(self) -> list[tuple[str, str, str, str]]: ...
+    def _min_gap(self, vehicle_id: str) -> float:
+        """The vehicle's minimum gap [m], as its type had it when first asked."""
+        gap = self._min_gaps.get(vehicle_id)
+        if gap is None:
+            gap = self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
+        return gap
+
     def link_state(self, tls_id: str, link_index: int) -> str: ...
     def teleported(self) -> list[str]: ...
     def vehicle_count(self) -> int: ...
@@ -79,7 +86,7 @@ class ApiBackend:
         self.api = module
         self.gui = gui
         self.offset = cog_to_front
-        self._min_gaps: dict[str, float] = {}  # of the vehicles taken control of
+        self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
 
     def start(self, args: list[str]) -> None:
         binary = binaries.binary("sumo-gui" if self.gui else "sumo")
@@ -128,7 +135,6 @@ class ApiBackend:
     def take_control(self, vehicle_id: str) -> None:
         self.api.vehicle.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
         self.api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
-        self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
 
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
@@ -153,8 +159,7 @@ class ApiBackend:
         leader_id, gap, leader_speed = "", float("inf"), 0.0
         if leader and leader[0]:
             leader_id = leader[0]
-            min_gap = self._min_gaps.get(vehicle_id)
-            gap = float(leader[1]) + (v.getMinGap(vehicle_id) if min_gap is None else min_gap)
+            gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
         side_gap, side_speed = float("inf"), 0.0
         if change_side:
@@ -189,13 +194,21 @@ class ApiBackend:
         candidates = []
         mode = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
         for other, dist in v.getNeighbors(vehicle_id, mode):
-            candidates.append((float(dist) + v.getMinGap(vehicle_id), float(v.getSpeed(other))))
+            candidates.append((float(dist) + self._min_gap(vehicle_id),
+                               float(v.getSpeed(other))))
         for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
             if dist < max(speed, 1.0) * FOLLOWER_WINDOW and speed >= own_speed - 1.0:
                 gap = float(dist) + v.getMinGap(other) - own_length - v.getLength(other)
                 candidates.append((gap, speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
+
+    def _min_gap(self, vehicle_id: str) -> float:
+        """The vehicle's minimum gap [m], as its type had it when first asked."""
+        gap = self._min_gaps.get(vehicle_id)
+        if gap is None:
+            gap = self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
+        return gap
 
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
