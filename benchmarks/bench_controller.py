@@ -56,37 +56,45 @@ def best_of(repeats: int, fn) -> float:
     return best
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5)
-    args = parser.parse_args()
-    print(f"machine: {describe()}")
+class Timings:
+    """Microseconds per call of each piece, replaying one recorded closed-loop run."""
 
-    controller = LPVCascade()
-    params = controller.params
-    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(params))
-    seen = record_run(controller, trajectory, params)
-    n = len(seen)
-    outer_inputs = seen[::controller.outer_every]
-    dt = controller.sample_time_s
+    def __init__(self, repeats: int) -> None:
+        self.repeats = repeats
+        self.controller = LPVCascade()
+        self.params = self.controller.params
+        self.trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(),
+                                          SteadySlip.of(self.params))
+        self.seen = record_run(self.controller, self.trajectory, self.params)
+        self.dt = self.controller.sample_time_s
 
-    def outer():
-        for state, ref, _, _ in outer_inputs:
-            controller.kinematic.feedback(state, ref)
+    def outer(self) -> float:
+        inputs = self.seen[::self.controller.outer_every]
 
-    def inner():
-        plant = BicyclePlant(params)
-        for state, ref, v_cmd, omega_cmd in seen:
-            plant.state = state
-            plant.step(*controller.dynamic.step(state, v_cmd, omega_cmd, ref.accel), dt)
+        def run():
+            for state, ref, _, _ in inputs:
+                self.controller.kinematic.feedback(state, ref)
+        return best_of(self.repeats, run) / len(inputs) * 1e6
 
-    def cascade():
-        plant = BicyclePlant(params, seen[0][0])
-        controller.reset(plant.state)
-        for _, ref, _, _ in seen:
-            plant.step(*controller.step(plant.state, ref), dt)
+    def inner(self) -> float:
+        def run():
+            plant = BicyclePlant(self.params)
+            for state, ref, v_cmd, omega_cmd in self.seen:
+                plant.state = state
+                plant.step(*self.controller.dynamic.step(state, v_cmd, omega_cmd, ref.accel),
+                           self.dt)
+        return best_of(self.repeats, run) / len(self.seen) * 1e6
 
-    def compiled():
+    def cascade(self) -> float:
+        def run():
+            plant = BicyclePlant(self.params, self.seen[0][0])
+            self.controller.reset(plant.state)
+            for _, ref, _, _ in self.seen:
+                plant.step(*self.controller.step(plant.state, ref), self.dt)
+        return best_of(self.repeats, run) / len(self.seen) * 1e6
+
+    def compiled(self) -> float:
+        """The ego's compiled inner loop, 10 samples per call as per SUMO step."""
         import numpy as np
 
         from sumo_lpv.config import PlannerConfig
@@ -95,48 +103,62 @@ def main() -> None:
         from sumo_lpv.planning.local_planner import LocalPlanner, Traffic
         from sumo_lpv.planning.reference_path import ReferencePath
 
-        path = trajectory.path
+        path = self.trajectory.path
         m = len(path.s) - 1  # the circuit is closed: leave out the closing point
         reference = ReferencePath(np.column_stack([path.x[:m], path.y[:m]]),
                                   np.full(m, 8.33), ("e",) * m, (0,) * m)
-        planner = LocalPlanner(reference, planner_limits(PlannerConfig()),
-                               SteadySlip.of(params), dt)
-        plant = BicyclePlant(params, plant_state(trajectory.reference(0.0)))
-        controller.reset(plant.state)
-        loop = InnerLoop(planner, controller, plant, 10)
-        planner.update(0.0, 0.0, Traffic())
-        start = time.perf_counter()
-        for _ in range(n // 10):
-            loop.run(10)
-        return time.perf_counter() - start
+        calls = len(self.seen) // 10
 
-    compiled()  # compile or load
-    t_compiled = min(compiled() for _ in range(args.repeats)) / (n // 10 * 10) * 1e6
-    t_outer = best_of(args.repeats, outer) / len(outer_inputs) * 1e6
-    t_inner = best_of(args.repeats, inner) / n * 1e6
-    t_cascade = best_of(args.repeats, cascade) / n * 1e6
-    print(f"closed loop: {n} inner steps ({trajectory.duration:.1f} s simulated)")
-    print(f"outer step (kinematic LPV):            {t_outer:7.2f} us   target 10 us  "
-          f"ratio {t_outer / 10:.2f}")
-    print(f"inner step (dynamic LPV + RK4 plant):  {t_inner:7.2f} us   target 20 us  "
-          f"ratio {t_inner / 20:.2f}")
-    print(f"cascade step incl. plant (per 0.01 s): {t_cascade:7.2f} us   "
-          f"real-time factor {dt / (t_cascade * 1e-6):.0f}x")
-    print(f"compiled inner loop (reference car + cascade + plant, per 0.01 s): "
-          f"{t_compiled:5.2f} us")
+        def run() -> float:
+            planner = LocalPlanner(reference, planner_limits(PlannerConfig()),
+                                   SteadySlip.of(self.params), self.dt)
+            plant = BicyclePlant(self.params, plant_state(self.trajectory.reference(0.0)))
+            self.controller.reset(plant.state)
+            loop = InnerLoop(planner, self.controller, plant, 10)
+            planner.update(0.0, 0.0, Traffic())
+            start = time.perf_counter()
+            for _ in range(calls):
+                loop.run(10)
+            return time.perf_counter() - start
 
+        run()  # compile or load
+        return min(run() for _ in range(self.repeats)) / (calls * 10) * 1e6
+
+
+def synthesis_times(repeats: int) -> tuple[float, float, float, float]:
+    """(cold incl. importing cvxpy, warm best, kinematic solver, dynamic solver), s."""
     start = time.perf_counter()
     from sumo_lpv.lpv.design import synthesize_design
 
     first = synthesize_design()
     cold = time.perf_counter() - start
-    warm = best_of(args.repeats, synthesize_design)
-    solve = first.kinematic.solve_time_s + first.dynamic.solve_time_s
+    warm = best_of(repeats, synthesize_design)
+    return cold, warm, first.kinematic.solve_time_s, first.dynamic.solve_time_s
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    print(f"machine: {describe()}")
+    timings = Timings(args.repeats)
+    t_compiled, t_outer = timings.compiled(), timings.outer()
+    t_inner, t_cascade = timings.inner(), timings.cascade()
+    print(f"closed loop: {len(timings.seen)} inner steps "
+          f"({timings.trajectory.duration:.1f} s simulated)")
+    print(f"outer step (kinematic LPV):            {t_outer:7.2f} us   target 10 us  "
+          f"ratio {t_outer / 10:.2f}")
+    print(f"inner step (dynamic LPV + RK4 plant):  {t_inner:7.2f} us   target 20 us  "
+          f"ratio {t_inner / 20:.2f}")
+    print(f"cascade step incl. plant (per 0.01 s): {t_cascade:7.2f} us   "
+          f"real-time factor {timings.dt / (t_cascade * 1e-6):.0f}x")
+    print(f"compiled inner loop (reference car + cascade + plant, per 0.01 s): "
+          f"{t_compiled:5.2f} us")
+    cold, warm, kinematic, dynamic = synthesis_times(args.repeats)
     print(f"synthesis, both loops incl. verification: cold {cold:.2f} s "
           f"(imports cvxpy), warm best {warm:.2f} s")
-    print(f"  solver time: kinematic {first.kinematic.solve_time_s:.3f} s, dynamic "
-          f"{first.dynamic.solve_time_s:.3f} s, together {solve:.3f} s   target 2 s  "
-          f"ratio {solve / 2:.2f}")
+    print(f"  solver time: kinematic {kinematic:.3f} s, dynamic {dynamic:.3f} s, together "
+          f"{kinematic + dynamic:.3f} s   target 2 s  ratio {(kinematic + dynamic) / 2:.2f}")
 
 
 if __name__ == "__main__":

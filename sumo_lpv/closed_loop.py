@@ -6,16 +6,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sumo_lpv.columns import LOG_COLUMNS
 from sumo_lpv.control.base import Controller, body_frame_errors
 from sumo_lpv.planning.trajectory import Trajectory
 from sumo_lpv.vehicle.model import BicyclePlant, VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
-
-LOG_COLUMNS = (
-    "time_s", "x_m", "y_m", "yaw_rad", "speed_mps", "slip_rad", "yaw_rate_radps", "force_n",
-    "steer_rad", "x_ref_m", "y_ref_m", "yaw_ref_rad", "speed_ref_mps", "yaw_rate_ref_radps",
-    "err_long_m", "err_lat_m", "err_yaw_rad",
-)
 
 
 @dataclass

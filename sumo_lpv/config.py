@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-CONTROLLERS = ("lpv", "pure-pursuit", "stanley", "lqr", "sumo")  # control.registry.NAMES
+from sumo_lpv.control.registry import NAMES as CONTROLLERS
+
 LOG_RATES = ("outer", "inner")
 
 
@@ -131,9 +132,12 @@ def _check(source: str, key: str, value: Any, annotation: Any) -> Any:
     raise TypeError(f"unsupported config type {annotation}")
 
 
-def _build(kind: type, values: dict, source: str, prefix: str = "") -> Any:
+def _fields(kind: type, values: dict, source: str, prefix: str = "",
+            skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The dataclass ``kind``'s field values found in ``values`` (TOML keys), checked."""
     hints = typing.get_type_hints(kind)
-    allowed = {_FIELD_TO_TOML.get(f.name, f.name): f.name for f in dataclasses.fields(kind)}
+    allowed = {_FIELD_TO_TOML.get(f.name, f.name): f.name for f in dataclasses.fields(kind)
+               if f.name not in skip}
     kwargs = {}
     for toml_key, value in values.items():
         if toml_key not in allowed:
@@ -141,7 +145,7 @@ def _build(kind: type, values: dict, source: str, prefix: str = "") -> Any:
                               f"{', '.join(sorted(allowed))}")
         name = allowed[toml_key]
         kwargs[name] = _check(source, f"{prefix}{toml_key}", value, hints[name])
-    return kind(**kwargs)
+    return kwargs
 
 
 def _validate(s: Scenario, source: str) -> None:
@@ -194,37 +198,22 @@ def scenario_from_dict(data: dict, source: str, base: Path) -> Scenario:
             inherited.pop("name", None)
             data = merge(inherited, data)
     tables = {}
-    for name in _TABLES:
+    for name, kind in _TABLES.items():
         table = data.pop(name, {})
         if not isinstance(table, dict):
             raise ConfigError(f"{source}: '{name}' must be a table [{name}]")
-        tables[name] = _build(_TABLES[name], table, source, f"{name}.")
+        tables[name] = kind(**_fields(kind, table, source, f"{name}."))
     if "network" not in data:
         raise ConfigError(f"{source}: missing key 'network' (path of a .net.xml or a folder)")
-    top = _build(_TopLevel, data, source)
-    network = _resolve(base, top.network)
-    if network.is_dir():
-        network = find_network(network, source)
-    scenario = Scenario(
-        network=network, name=top.name, seed=top.seed, duration=top.duration,
-        density=top.density, controller=top.controller,
-        routes=tuple(_resolve(base, r) for r in top.routes),
-        sumocfg=_resolve(base, top.sumocfg) if top.sumocfg else None, **tables,
-    )
+    top = _fields(Scenario, data, source, skip=tuple(_TABLES))
+    network = _resolve(base, top["network"])
+    top["network"] = find_network(network, source) if network.is_dir() else network
+    top["routes"] = tuple(_resolve(base, r) for r in top.get("routes", ()))
+    if top.get("sumocfg") is not None:
+        top["sumocfg"] = _resolve(base, top["sumocfg"])
+    scenario = Scenario(**top, **tables)
     _validate(scenario, source)
     return scenario
-
-
-@dataclass(frozen=True)
-class _TopLevel:
-    network: Path
-    name: str = ""
-    seed: int = 1
-    duration: float = 600.0
-    density: float = 20.0
-    controller: str = "lpv"
-    routes: tuple[Path, ...] = ()
-    sumocfg: Path | None = None
 
 
 def _resolve(base: Path, path: Path) -> Path:

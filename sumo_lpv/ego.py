@@ -9,6 +9,7 @@ speed, so the other vehicles react to it.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from typing import NamedTuple
 
 from sumo_lpv.config import PlannerConfig
@@ -18,6 +19,7 @@ from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
 from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
+from sumo_lpv.sumo.backend import SumoBackend, Surroundings
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
@@ -56,29 +58,74 @@ class StepRecord(NamedTuple):
     off_lane: bool  # SUMO sees the ego more than OFF_LANE m beside its lane's centre
 
 
-class EgoDriver:
-    """Drives vehicle ``vehicle_id`` along ``path`` with ``controller`` through a backend."""
+class Ego(ABC):
+    """A vehicle that follows ``path`` in a running SUMO, and the books every kind of ego
+    keeps: where it is on the path, the stop line ahead, red lights crossed, steps that
+    SUMO sees it off its lane. ``step`` runs once per SUMO step."""
 
-    def __init__(self, backend, vehicle_id: str, path: ReferencePath, controller: Controller,
+    def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  params: VehicleParams, planner: PlannerConfig,
-                 body: BodyGeometry | None = None, log_inner: bool = False) -> None:
+                 body: BodyGeometry | None = None) -> None:
         self.backend = backend
         self.vehicle_id = vehicle_id
         self.path = path
-        self.controller = controller
         self.params = params
         self.planner_config = planner
         self.front = (body or BodyGeometry()).cog_to_front(params)
-        self.log_inner = log_inner
-        self.plant: BicyclePlant | None = None
         self.planner: LocalPlanner | None = None
-        self.s = 0.0
+        self.s = 0.0  # m, arc length of the CoG on the path
+        self.speed = 0.0  # m/s, as last placed or reported
         self._light: SignalAhead | None = None
-        self._change_side = 0
-        self.inner: InnerLoop | None = None
-        self._inner_steps = 0
 
-    def start(self, dt: float) -> None:
+    @property
+    def finished(self) -> bool:
+        """Standing at the end of its route."""
+        return (self.planner is not None and self.s >= self.path.length - COMPLETION_DISTANCE
+                and self.speed < 0.05)
+
+    @abstractmethod
+    def step(self, sim_time: float, dt: float) -> StepRecord:
+        """One SUMO step of ``dt`` s from ``sim_time``."""
+
+    def _new_planner(self, inner_sample_time: float) -> LocalPlanner:
+        return LocalPlanner(self.path, planner_limits(self.planner_config),
+                            SteadySlip.of(self.params), inner_sample_time, s0=self.s)
+
+    def _signal(self) -> SignalAhead | None:
+        return signal_ahead(self.backend, self.path, self.s + self.front)
+
+    def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
+                sur: Surroundings) -> StepRecord:
+        """The step's record; remembers ``light`` for the next red-light check."""
+        passed_red = ran_red(self.backend, self._light, light)
+        self._light = light
+        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
+        return StepRecord(rows, distance, passed_red, off_lane)
+
+
+def traffic_of(sur: Surroundings, light: SignalAhead | None,
+               manoeuvres: bool = True) -> Traffic:
+    """The planner's constraints from what SUMO reported and the signal ahead; without
+    ``manoeuvres``, only the leader and the light (no lane-change or yield constraints)."""
+    side = (sur.side_gap, sur.side_speed, sur.yield_distance) if manoeuvres else ()
+    if light is None:
+        return Traffic(sur.leader_gap, sur.leader_speed, float("inf"), "", "", *side)
+    return Traffic(sur.leader_gap, sur.leader_speed, light.distance, light.state,
+                   light.line.signal, *side)
+
+
+class EgoDriver(Ego):
+    """Drives vehicle ``vehicle_id`` along ``path`` with ``controller`` and a plant."""
+
+    def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
+                 controller: Controller, params: VehicleParams, planner: PlannerConfig,
+                 body: BodyGeometry | None = None, log_inner: bool = False) -> None:
+        super().__init__(backend, vehicle_id, path, params, planner, body)
+        self.controller = controller
+        self.log_inner = log_inner
+        self._change_side = 0
+
+    def start(self, dt: float) -> tuple[LocalPlanner, BicyclePlant, InnerLoop]:
         """Take control of the (inserted) vehicle where SUMO put it, standing; SUMO steps
         ``dt`` s."""
         self.backend.take_control(self.vehicle_id)
@@ -88,53 +135,39 @@ class EgoDriver:
         px, py, heading, _, _ = self.path.path.at(self.s)
         self.plant = BicyclePlant(self.params, VehicleState(px, py, heading, 0.0, 0.0, 0.0))
         self.controller.reset(self.plant.state)
-        self.planner = LocalPlanner(self.path, planner_limits(self.planner_config),
-                                    SteadySlip.of(self.params),
-                                    self.controller.sample_time_s, s0=self.s)
-        self._inner_steps = round(dt / self.controller.sample_time_s)
-        self.inner = InnerLoop(self.planner, self.controller, self.plant, self._inner_steps)
-
-    @property
-    def finished(self) -> bool:
-        """Standing at the end of its route."""
-        return (self.plant is not None and self.s >= self.path.length - COMPLETION_DISTANCE
-                and self.plant.x[3] < 0.05)
+        self.planner = self._new_planner(self.controller.sample_time_s)
+        steps = round(dt / self.controller.sample_time_s)
+        self.inner = InnerLoop(self.planner, self.controller, self.plant, steps)
+        return self.planner, self.plant, self.inner
 
     def step(self, sim_time: float, dt: float) -> StepRecord:
         """One SUMO step of ``dt`` s from ``sim_time``; call it before stepping SUMO."""
-        if self.plant is None:
-            self.start(dt)
-        backend, path, plant, inner = self.backend, self.path, self.plant, self.inner
+        if self.planner is None:
+            planner, plant, inner = self.start(dt)
+        else:
+            planner, plant, inner = self.planner, self.plant, self.inner
+        backend, path = self.backend, self.path
         sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
                                    self._change_side)
-        light = signal_ahead(backend, path, self.s + self.front)
-        if light is None:
-            traffic = Traffic(sur.leader_gap, sur.leader_speed, side_gap=sur.side_gap,
-                              side_speed=sur.side_speed, yield_distance=sur.yield_distance)
-        else:
-            traffic = Traffic(sur.leader_gap, sur.leader_speed, light.distance, light.state,
-                              light.line.signal, sur.side_gap, sur.side_speed,
-                              sur.yield_distance)
-        self.planner.update(self.s, plant.x[3], traffic)
-        steps = self._inner_steps
+        light = self._signal()
+        planner.update(self.s, plant.x[3], traffic_of(sur, light))
+        steps = len(inner.log)
         distance = inner.run(steps)
         context = (sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
                    light.state if light else "")
         if self.log_inner:
             h = self.controller.sample_time_s
             rows = [(sim_time + k * h, *values, *context)
-                    for k, values in enumerate(inner.log[:steps].tolist())]
+                    for k, values in enumerate(inner.log.tolist())]
         else:
             rows = [(sim_time, *inner.log[0].tolist(), *context)]
         x, y, yaw, speed = plant.x[:4].tolist()
         self.s = s = path.project(x, y, self.s)
+        self.speed = speed
         edge, lane = path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
         backend.place(self.vehicle_id, x, y, yaw, speed, edge, lane)
-        passed_red = ran_red(backend, self._light, light)
-        self._light = light
-        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
-        return StepRecord(rows, distance, passed_red, off_lane)
+        return self._record(rows, distance, light, sur)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:
@@ -159,7 +192,7 @@ class SignalAhead(NamedTuple):
     state: str  # SUMO link state of the signal: r, y, g, G, ...
 
 
-def signal_ahead(backend, path: ReferencePath, s_front: float) -> SignalAhead | None:
+def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float) -> SignalAhead | None:
     """The first stop line beyond the front bumper at arc length ``s_front`` [m]."""
     line = path.stop_line_after(s_front)
     if line is None:
@@ -167,64 +200,45 @@ def signal_ahead(backend, path: ReferencePath, s_front: float) -> SignalAhead | 
     return SignalAhead(line, line.s - s_front, backend.link_state(line.signal, line.link))
 
 
-def ran_red(backend, before: SignalAhead | None, now: SignalAhead | None) -> bool:
+def ran_red(backend: SumoBackend, before: SignalAhead | None, now: SignalAhead | None) -> bool:
     """The stop line of ``before`` was crossed during the last step while its link was
     red both at the last look and now (a car that starts as it turns green is not counted)."""
-    passed = before is not None and (now is None or now.line != before.line)
-    return (passed and before.state in "rR"
+    if before is None or (now is not None and now.line == before.line):
+        return False
+    return (before.state in "rR"
             and backend.link_state(before.line.signal, before.line.link) in "rR")
 
 
-class SumoDrivenEgo:
+class SumoDrivenEgo(Ego):
     """The baseline "sumo": SUMO's own driver model drives the ego on the same route (no
-    plant, no moveToXY); the planner runs alongside, so the same references and errors are
-    logged. Force and steering are not known (logged empty)."""
+    plant, no moveToXY); the planner runs alongside at ``inner_sample_time`` s, so the same
+    references and errors are logged. Force and steering are not known (logged empty)."""
 
-    def __init__(self, backend, vehicle_id: str, path: ReferencePath, params: VehicleParams,
-                 planner: PlannerConfig, body: BodyGeometry | None = None) -> None:
-        self.backend = backend
-        self.vehicle_id = vehicle_id
-        self.path = path
-        self.params = params
-        self.planner_config = planner
-        self.front = (body or BodyGeometry()).cog_to_front(params)
-        self.planner: LocalPlanner | None = None
-        self.s = 0.0
-        self.speed = 0.0
-        self._yaw = None
-        self._light: SignalAhead | None = None
-
-    @property
-    def finished(self) -> bool:
-        return self.planner is not None and self.s >= self.path.length - COMPLETION_DISTANCE \
-            and self.speed < 0.05
+    def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
+                 params: VehicleParams, planner: PlannerConfig, inner_sample_time: float,
+                 body: BodyGeometry | None = None) -> None:
+        super().__init__(backend, vehicle_id, path, params, planner, body)
+        self.inner_sample_time = inner_sample_time
+        self._yaw: float | None = None
 
     def step(self, sim_time: float, dt: float) -> StepRecord:
         x, y, yaw, speed = self.backend.pose(self.vehicle_id)
         if self.planner is None:
             self.s = self.path.project(x, y, 0.0, window=50.0)
-            self.planner = LocalPlanner(self.path, planner_limits(self.planner_config),
-                                        SteadySlip.of(self.params), dt / 10, s0=self.s)
+            self.planner = self._new_planner(self.inner_sample_time)
         previous = self.s
         self.s = self.path.project(x, y, self.s)
         yaw_rate = 0.0 if self._yaw is None else math.remainder(yaw - self._yaw, 2 * math.pi) / dt
         self._yaw = yaw
         self.speed = speed
         sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon)
-        light = signal_ahead(self.backend, self.path, self.s + self.front)
-        self.planner.update(self.s, speed, Traffic(
-            leader_gap=sur.leader_gap, leader_speed=sur.leader_speed,
-            light_distance=light.distance if light else float("inf"),
-            light_state=light.state if light else "",
-            light_id=light.line.signal if light else ""))
+        light = self._signal()
+        self.planner.update(self.s, speed, traffic_of(sur, light, manoeuvres=False))
         ref = self.planner.step()
-        for _ in range(9):
+        for _ in range(round(dt / self.inner_sample_time) - 1):
             self.planner.step()
         row = (sim_time, x, y, yaw, speed, 0.0, yaw_rate, float("nan"), float("nan"), ref.x,
                ref.y, ref.yaw, ref.speed, ref.yaw_rate, *body_frame_errors(x, y, yaw, ref),
                sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
                light.state if light else "")
-        passed_red = ran_red(self.backend, self._light, light)
-        self._light = light
-        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
-        return StepRecord([row], max(self.s - previous, 0.0), passed_red, off_lane)
+        return self._record([row], max(self.s - previous, 0.0), light, sur)

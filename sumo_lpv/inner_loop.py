@@ -2,7 +2,7 @@
 
 ``InnerLoop.run`` advances the local planner's reference car, the controller and the plant
 together for a number of inner samples and logs each sample in ``log`` (columns
-``INNER_LOG_COLUMNS``, the plant state before the sample). With the LPV cascade (or its
+``TRACKING_COLUMNS``, the plant state before the sample). With the LPV cascade (or its
 fixed-gain variant) the whole loop runs compiled (``drive_cascade``); other controllers
 run the same loop in Python.
 """
@@ -10,28 +10,49 @@ run the same loop in Python.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from sumo_lpv.columns import TRACKING_COLUMNS
 from sumo_lpv.control.base import Controller, body_frame_errors, pose_errors
-from sumo_lpv.control.cascade import LPVCascade, cascade_step
+from sumo_lpv.control.cascade import CascadeParts, LPVCascade, cascade_step
 from sumo_lpv.jit import bind
 from sumo_lpv.planning.local_planner import LocalPlanner, reference_car_step
-from sumo_lpv.vehicle.model import BicyclePlant, VehicleState, rk4_step
+from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.speed_profile import SpeedLimits
+from sumo_lpv.vehicle.model import BicyclePlant, PlantConstants, VehicleState, rk4_step
 
-INNER_LOG_COLUMNS = (
-    "x_m", "y_m", "yaw_rad", "speed_mps", "slip_rad", "yaw_rate_radps", "force_n",
-    "steer_rad", "x_ref_m", "y_ref_m", "yaw_ref_rad", "speed_ref_mps", "yaw_rate_ref_radps",
-    "err_long_m", "err_lat_m", "err_yaw_rad",
-)
+
+class CascadeLoop(NamedTuple):
+    """What ``drive_cascade`` reads and updates: the plant (state ``x``, its constants and
+    RK4 substeps), the reference car and its target on the path (grid ``s_grid`` [m],
+    ``table``), the slip model and speed limits, the cascade's ``parts``, the inner sample
+    time ``dt`` [s] and the ``log``."""
+
+    x: np.ndarray
+    plant: PlantConstants
+    substeps: int
+    car: np.ndarray
+    target: np.ndarray
+    s_grid: np.ndarray
+    table: np.ndarray
+    slip: SteadySlip
+    limits: SpeedLimits
+    parts: CascadeParts
+    dt: float
+    log: np.ndarray
 
 
 @njit(cache=True)
-def drive_cascade(steps, x, plant, substeps, car, target, s_grid, table, slip, limits,
-                  parts, dt, log):
-    """``steps`` inner samples of ``dt`` s: reference car (``reference_car_step``), cascade
-    (``cascade_step``) and plant state ``x`` (``rk4_step``); returns the distance driven, m."""
+def drive_cascade(loop, steps):
+    """``steps`` inner samples of ``loop.dt`` s: reference car (``reference_car_step``),
+    cascade (``cascade_step``) and plant (``rk4_step``); returns the distance driven, m."""
+    x, plant, substeps, car, target = loop.x, loop.plant, loop.substeps, loop.car, loop.target
+    s_grid, table, slip, limits = loop.s_grid, loop.table, loop.slip, loop.limits
+    parts, dt, log = loop.parts, loop.dt, loop.log
     distance = 0.0
     for k in range(steps):
         ref = reference_car_step(car, target, s_grid, table, slip, limits, dt)
@@ -58,21 +79,21 @@ class InnerLoop:
         self.planner = planner
         self.controller = controller
         self.plant = plant
-        self.log = np.empty((steps, len(INNER_LOG_COLUMNS)))
-        self._compiled = None
+        self.log = np.empty((steps, len(TRACKING_COLUMNS)))
+        self._compiled: Callable[[int], float] | None = None
         if isinstance(controller, LPVCascade):
             path = planner.path.path
-            self._state = (plant.x, plant.constants, plant.substeps, planner.car,
-                           planner.target, path.s, path.table, planner.slip,
-                           planner.limits.speed, controller.parts, controller.sample_time_s,
-                           self.log)
-            self._compiled = bind(drive_cascade, 0, *self._state)
+            loop = CascadeLoop(plant.x, plant.constants, plant.substeps, planner.car,
+                               planner.target, path.s, path.table, planner.slip,
+                               planner.limits.speed, controller.parts,
+                               controller.sample_time_s, self.log)
+            self._compiled = bind(drive_cascade, loop, per_call=(0,))
 
     def run(self, steps: int) -> float:
         """Advance ``steps`` inner samples (``controller.sample_time_s`` each); fill
         ``log[:steps]``; return the distance driven, m."""
         if self._compiled is not None:
-            return self._compiled(steps, *self._state)
+            return self._compiled(steps)
         planner, controller, plant, log = self.planner, self.controller, self.plant, self.log
         dt = controller.sample_time_s
         distance = 0.0

@@ -9,13 +9,9 @@ from pathlib import Path
 
 import tomli_w
 
-TRAJECTORY_COLUMNS = (
-    "time_s", "x_m", "y_m", "yaw_rad", "speed_mps", "slip_rad", "yaw_rate_radps", "force_n",
-    "steer_rad", "x_ref_m", "y_ref_m", "yaw_ref_rad", "speed_ref_mps", "yaw_rate_ref_radps",
-    "err_long_m", "err_lat_m", "err_yaw_rad", "edge", "lane", "leader_id", "leader_gap_m",
-    "tls_state",
-)
-NUMERIC_COLUMNS = 17  # the first 17 columns are numbers, the rest labels
+from sumo_lpv.columns import LOG_COLUMNS, TRAJECTORY_COLUMNS
+
+NUMERIC_COLUMNS = len(LOG_COLUMNS)  # numbers first, then the labels of CONTEXT_COLUMNS
 FLUSH_EVERY = 50  # rows
 _NUMBERS = ",".join(["%.6f"] * NUMERIC_COLUMNS)
 

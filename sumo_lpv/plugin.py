@@ -18,6 +18,8 @@ object can run as a ``traci.StepListener``: ``traci.addStepListener(ego.listener
 from __future__ import annotations
 
 from pathlib import Path
+from types import ModuleType
+from typing import Any
 
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller
@@ -28,23 +30,22 @@ from sumo_lpv.vehicle import BodyGeometry
 class AttachedEgo:
     """A vehicle of a running simulation, driven by a controller (the LPV cascade)."""
 
-    def __init__(self, api, vehicle_id: str, planner: PlannerConfig | None = None,
+    def __init__(self, api: ModuleType, vehicle_id: str, planner: PlannerConfig | None = None,
                  controller: Controller | None = None, net_file: str | Path | None = None
                  ) -> None:
         from sumo_lpv.control.cascade import LPVCascade
         from sumo_lpv.sumo.backend import ApiBackend
         from sumo_lpv.sumo.network import read_net
 
-        controller = controller or LPVCascade()
-        params, body = controller.params, BodyGeometry()
+        driven: Controller = controller or LPVCascade()
+        params, body = driven.params, BodyGeometry()
         self.backend = ApiBackend(api, cog_to_front=body.cog_to_front(params))
         if not self.backend.has_vehicle(vehicle_id):
             raise ValueError(f"vehicle {vehicle_id!r} is not in the network (yet)")
         net = read_net(Path(net_file or self.backend.network_file()).resolve())
         planner = planner or PlannerConfig()
         path = reference_path(net, self.backend.route(vehicle_id), params, planner)
-        self.driver = EgoDriver(self.backend, vehicle_id, path, controller, params, planner,
-                                body)
+        self.driver = EgoDriver(self.backend, vehicle_id, path, driven, params, planner, body)
         self.last: StepRecord | None = None
 
     @property
@@ -57,7 +58,7 @@ class AttachedEgo:
         self.last = self.driver.step(self.backend.time(), self.backend.step_length())
         return self.last
 
-    def listener(self):
+    def listener(self) -> Any:
         """This ego as a ``traci.StepListener`` (traci only)."""
         import traci
 
@@ -71,7 +72,7 @@ class AttachedEgo:
         return Listener()
 
 
-def attach(api, vehicle_id: str, planner: PlannerConfig | None = None,
+def attach(api: ModuleType, vehicle_id: str, planner: PlannerConfig | None = None,
            controller: Controller | None = None,
            net_file: str | Path | None = None) -> AttachedEgo:
     """Drive ``vehicle_id`` of the running simulation ``api`` (traci or libsumo)."""

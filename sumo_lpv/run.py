@@ -12,16 +12,21 @@ import contextlib
 import gc
 import itertools
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from sumo_lpv.columns import COLUMN
 from sumo_lpv.config import Scenario, scenario_to_dict
+from sumo_lpv.control.base import Controller
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import EgoDriver, SumoDrivenEgo, reference_path
+from sumo_lpv.ego import Ego, EgoDriver, SumoDrivenEgo, reference_path
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
@@ -37,14 +42,37 @@ class RunResult:
 
 
 @dataclass
-class _Counters:
+class _Books:
+    """What the loop counts and keeps as it goes (for summary.json)."""
+
+    status: str = "running"
+    sim_time: float = 0.0  # s, SUMO's clock
+    start_time: float = 0.0  # s, when the ego was in the network
+    distance: float = 0.0  # m driven by the ego
     collisions: int = 0
     red_light_violations: int = 0
     teleports: int = 0
+    ego_teleported: bool = False
     off_lane_steps: int = 0
     vehicles: list[int] = field(default_factory=list)
     seen_collisions: set = field(default_factory=set)
     collision_events: list[dict] = field(default_factory=list)
+    log: list[tuple] = field(default_factory=list)  # the trajectory rows
+
+
+@dataclass
+class _Session:
+    """A run set up and ready to start SUMO."""
+
+    scenario: Scenario
+    out_dir: Path
+    path: ReferencePath
+    controller: Controller | None  # None: SUMO's own driver
+    backend: SumoBackend
+    ego: Ego
+    sumo_args: list[str]
+    route: list[str]
+    body: BodyGeometry
 
 
 def resolve_route(scenario: Scenario, net) -> list[str]:
@@ -79,8 +107,41 @@ def sumo_args(scenario: Scenario, routes: list[Path]) -> list[str]:
     return args + list(scenario.sumo.extra_args)
 
 
-def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> RunResult:
+def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = None,
+            progress: Callable[[float, float], None] | None = None) -> RunResult:
     """Run ``scenario``; write trajectory.csv, summary.json, config.toml (and plots/)."""
+    session = _set_up(scenario, out_dir, backend)
+    books = _Books()
+    wall_start = time.perf_counter()
+    writer = TrajectoryWriter(out_dir / "trajectory.csv")
+    session.backend.start(session.sumo_args)
+    # the network graph and the path live through the loop: keep the cyclic garbage
+    # collector from walking them again and again while it runs
+    gc.freeze()
+    try:
+        _drive(session, books, writer, progress)
+    except KeyboardInterrupt:
+        books.status = "interrupted"
+        raise
+    except Exception:
+        books.status = "failed"
+        raise
+    finally:
+        gc.unfreeze()
+        writer.close()
+        with contextlib.suppress(Exception):  # closing a SUMO that already failed
+            session.backend.close()
+        summary = _summary(session, books, time.perf_counter() - wall_start)
+        write_json(out_dir / "summary.json", summary)
+    if scenario.output.plots:
+        from sumo_lpv.plots import plot_run
+
+        plot_run(out_dir)
+    return RunResult(summary, out_dir)
+
+
+def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None) -> _Session:
+    """Route, reference path, controller, traffic and ego; config.toml written."""
     from sumo_lpv.sumo.backend import ApiBackend
     from sumo_lpv.sumo.network import read_net
     from sumo_lpv.sumo.traffic import random_traffic
@@ -92,9 +153,9 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     resolved["ego"].update(route=route, via=[], **{"from": "", "to": ""})
     write_toml(out_dir / "config.toml", resolved)
 
-    sumo_driven = scenario.controller == "sumo"
-    controller = None if sumo_driven else make_controller(scenario.controller)
-    params, body = load_design().settings.vehicle, BodyGeometry()
+    design = load_design()
+    params, body = design.settings.vehicle, BodyGeometry()
+    controller = None if scenario.controller == "sumo" else make_controller(scenario.controller)
     path = reference_path(net, route, params, scenario.planner)
     routes = list(scenario.routes)
     if scenario.sumocfg is None:
@@ -104,83 +165,63 @@ def execute(scenario: Scenario, out_dir: Path, backend=None, progress=None) -> R
     backend = backend or ApiBackend(scenario.sumo.backend, scenario.sumo.gui,
                                     body.cog_to_front(params))
     ego_id = scenario.ego.vehicle_id
-    if sumo_driven:
-        ego = SumoDrivenEgo(backend, ego_id, path, params, scenario.planner, body)
+    ego: Ego
+    if controller is None:
+        ego = SumoDrivenEgo(backend, ego_id, path, params, scenario.planner,
+                            design.settings.dynamic.sample_time_s, body)
     else:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner")
-    writer = TrajectoryWriter(out_dir / "trajectory.csv")
-    counters = _Counters()
-    log: list[tuple] = []
-    status = "running"
-    wall_start = time.perf_counter()
-    sim_time = start_time = 0.0
-    distance = 0.0
-    ego_teleported = False
+    return _Session(scenario, out_dir, path, controller, backend, ego,
+                    sumo_args(scenario, routes), route, body)
+
+
+def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
+           progress: Callable[[float, float], None] | None) -> None:
+    """Insert the ego, then step SUMO and the ego until the run ends (``books.status``)."""
+    scenario, backend, ego = session.scenario, session.backend, session.ego
+    ego_id = scenario.ego.vehicle_id
+    params = ego.params
+    backend.add_vehicle_type(EGO_TYPE, session.body.length(params), session.body.width,
+                             scenario.planner.min_gap)
+    backend.add_vehicle(ego_id, session.route, scenario.ego.depart, EGO_TYPE)
+    while not backend.has_vehicle(ego_id):
+        backend.step()
+        books.sim_time = books.start_time = backend.time()
+        if books.sim_time > scenario.duration:
+            raise RuntimeError(f"the ego could not be inserted within {scenario.duration} s")
     dt = scenario.sumo.step_length
-    backend.start(sumo_args(scenario, routes))
-    # the network graph and the path live through the loop: keep the cyclic garbage
-    # collector from walking them again and again while it runs
-    gc.freeze()
-    try:
-        backend.add_vehicle_type(EGO_TYPE, body.length(params), body.width,
-                                 scenario.planner.min_gap)
-        backend.add_vehicle(ego_id, route, scenario.ego.depart, EGO_TYPE)
-        while not backend.has_vehicle(ego_id):
-            backend.step()
-            sim_time = start_time = backend.time()
-            if sim_time > scenario.duration:
-                raise RuntimeError(f"the ego could not be inserted within {scenario.duration} s")
-        while sim_time < scenario.duration:
-            record = ego.step(sim_time, dt)
-            for row in record.rows:
-                writer.write(row)
-            log += record.rows
-            distance += record.distance
-            counters.red_light_violations += record.passed_red
-            counters.off_lane_steps += record.off_lane
-            backend.step()
-            sim_time = backend.time()
-            counters.vehicles.append(backend.vehicle_count())
-            _count_collisions(backend, ego_id, counters, sim_time)
-            teleported = backend.teleported()
-            counters.teleports += len(teleported)
-            ego_teleported = ego_teleported or ego_id in teleported
-            if progress is not None:
-                progress(sim_time, scenario.duration)
-            if not backend.has_vehicle(ego_id):
-                # SUMO removes a vehicle it drives itself when it arrives
-                arrived = sumo_driven and ego.s >= path.length - SUMO_ARRIVAL_DISTANCE
-                status = "completed" if arrived else "ego_removed"
-                break
-            if ego.finished:
-                status = "completed"
-                break
-        else:
-            status = "duration_reached"
-    except KeyboardInterrupt:
-        status = "interrupted"
-        raise
-    except Exception:
-        status = "failed"
-        raise
-    finally:
-        gc.unfreeze()
-        writer.close()
-        with contextlib.suppress(Exception):  # closing a SUMO that already failed
-            backend.close()
-        summary = _summary(scenario, log, counters, controller, status, ego_teleported,
-                           distance, sim_time, time.perf_counter() - wall_start, path.length,
-                           sim_time - start_time)
-        write_json(out_dir / "summary.json", summary)
-    if scenario.output.plots:
-        from sumo_lpv.plots import plot_run
-
-        plot_run(out_dir)
-    return RunResult(summary, out_dir)
+    while books.sim_time < scenario.duration:
+        record = ego.step(books.sim_time, dt)
+        for row in record.rows:
+            writer.write(row)
+        books.log += record.rows
+        books.distance += record.distance
+        books.red_light_violations += record.passed_red
+        books.off_lane_steps += record.off_lane
+        backend.step()
+        books.sim_time = backend.time()
+        books.vehicles.append(backend.vehicle_count())
+        _count_collisions(backend, ego_id, books, books.sim_time)
+        teleported = backend.teleported()
+        books.teleports += len(teleported)
+        books.ego_teleported = books.ego_teleported or ego_id in teleported
+        if progress is not None:
+            progress(books.sim_time, scenario.duration)
+        if not backend.has_vehicle(ego_id):
+            # SUMO removes a vehicle it drives itself when it arrives
+            arrived = (session.controller is None
+                       and ego.s >= session.path.length - SUMO_ARRIVAL_DISTANCE)
+            books.status = "completed" if arrived else "ego_removed"
+            return
+        if ego.finished:
+            books.status = "completed"
+            return
+    books.status = "duration_reached"
 
 
-def _count_collisions(backend, ego: str, counters: _Counters, sim_time: float) -> None:
+def _count_collisions(backend: SumoBackend, ego: str, counters: _Books,
+                      sim_time: float) -> None:
     """Count each new collision involving the ego once (a touch lasts several steps)."""
     current = {c for c in backend.collisions() if ego in c[:2]}
     if not current and not counters.seen_collisions:
@@ -192,54 +233,58 @@ def _count_collisions(backend, ego: str, counters: _Counters, sim_time: float) -
     counters.seen_collisions = current
 
 
-def _summary(scenario, log, counters, controller, status, ego_teleported, distance,
-             sim_time, wall_time, route_length, driving_time) -> dict:
-    def column(i):
+def _summary(session: _Session, books: _Books, wall_time: float) -> dict:
+    """The content of summary.json."""
+    scenario, controller, log = session.scenario, session.controller, books.log
+
+    def column(name: str) -> np.ndarray:
+        i = COLUMN[name]
         return np.array([row[i] for row in log], dtype=float)
 
-    def rms(e):
+    def rms(e: np.ndarray) -> float | None:
         return float(np.sqrt(np.mean(e * e))) if len(e) else None
 
-    def peak(e):
+    def peak(e: np.ndarray) -> float | None:
         return float(np.abs(e).max()) if len(e) else None
 
-    e_v = column(4) - column(12) if log else np.zeros(0)
-    e_w = column(6) - column(13) if log else np.zeros(0)
-    e_lat = column(15) if log else np.zeros(0)
+    e_v = column("speed_mps") - column("speed_ref_mps")
+    e_w = column("yaw_rate_radps") - column("yaw_rate_ref_radps")
+    e_lat = column("err_lat_m")
     jerk = np.zeros(0)
     if len(log) > 2:  # jerk of the driven speed, from the logged rows
-        t, v = column(0), column(4)
+        t, v = column("time_s"), column("speed_mps")
         jerk = np.diff(np.diff(v) / np.diff(t)) / np.diff(t)[1:]
-    completed = status == "completed"
+    completed = books.status == "completed"
+    driving_time = books.sim_time - books.start_time
     return {
         "controller": scenario.controller,
         "network": str(scenario.network),
         "seed": scenario.seed,
         "density": scenario.density,
-        "status": status,
-        "sim_time_s": sim_time,
+        "status": books.status,
+        "sim_time_s": books.sim_time,
         "wall_time_s": wall_time,
-        "distance_m": distance,
-        "route_length_m": route_length,
+        "distance_m": books.distance,
+        "route_length_m": session.path.length,
         "route_completed": completed,
         "time_to_complete_s": driving_time if completed else None,
-        "mean_speed_mps": distance / driving_time if driving_time > 0 else None,
+        "mean_speed_mps": books.distance / driving_time if driving_time > 0 else None,
         "rmse_speed_mps": rms(e_v),
         "rmse_yaw_rate_radps": rms(e_w),
         "rmse_lat_m": rms(e_lat),
         "max_abs_lat_m": peak(e_lat),
         "max_abs_speed_err_mps": peak(e_v),
-        "collisions": counters.collisions,
-        "collision_events": counters.collision_events,
-        "red_light_violations": counters.red_light_violations,
-        "teleports": counters.teleports,
-        "ego_removed": status == "ego_removed",
-        "ego_teleported": ego_teleported,
-        "off_lane_steps": counters.off_lane_steps,
+        "collisions": books.collisions,
+        "collision_events": books.collision_events,
+        "red_light_violations": books.red_light_violations,
+        "teleports": books.teleports,
+        "ego_removed": books.status == "ego_removed",
+        "ego_teleported": books.ego_teleported,
+        "off_lane_steps": books.off_lane_steps,
         "saturated_steps": controller.saturation_count if controller else None,
-        "scheduling_clamped_steps": getattr(controller, "scheduling_clamped_count", None),
-        "mean_vehicles": float(np.mean(counters.vehicles)) if counters.vehicles else 0.0,
-        "rms_jerk_mps3": rms(jerk),
-        "design_key": controller.design.settings.key() if hasattr(controller, "design")
+        "scheduling_clamped_steps": controller.scheduling_clamped_count if controller
         else None,
+        "mean_vehicles": float(np.mean(books.vehicles)) if books.vehicles else 0.0,
+        "rms_jerk_mps3": rms(jerk),
+        "design_key": controller.design_key if controller else None,
     }

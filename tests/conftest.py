@@ -1,15 +1,38 @@
-"""Shared fixtures: one synthesised design per session (the solver runs once)."""
+"""Shared fixtures: one synthesised design per session (the solver runs once).
+
+``pytest --design fresh`` runs the whole suite with a design synthesised on this machine
+(through ``$SUMO_LPV_DESIGN``, so subprocesses use it too) instead of the shipped one.
+"""
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
 import pytest
 
-from sumo_lpv.lpv.design import Design, DesignSettings, load_design, synthesize_design
+from sumo_lpv.lpv.design import (
+    DESIGN_ENV,
+    SHIPPED_DESIGN,
+    Design,
+    DesignSettings,
+    synthesize_design,
+)
 
 sys.path.insert(0, str(Path(__file__).parent))
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--design", choices=("shipped", "fresh"), default="shipped",
+                     help="the LPV design every test runs with (default: the shipped one)")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    if config.getoption("--design") == "fresh" and not hasattr(config, "workerinput"):
+        path = Path(config.cache.mkdir("fresh-design")) / "design.json"
+        synthesize_design(DesignSettings()).save(path)
+        os.environ[DESIGN_ENV] = str(path)
 
 
 @pytest.fixture(scope="session")
@@ -20,7 +43,7 @@ def fresh_design() -> Design:
 
 @pytest.fixture(scope="session")
 def shipped_design() -> Design:
-    return load_design()
+    return Design.load(SHIPPED_DESIGN)
 
 
 @pytest.fixture(scope="session")

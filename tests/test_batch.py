@@ -25,6 +25,7 @@ def read(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_two_by_two_study_on_two_workers_then_resume(networks, tmp_path):
     study = load_study(study_file(tmp_path, networks["grid3"],
                                   "density = [0, 30]\nseed = [1, 2]\n"))
@@ -48,6 +49,7 @@ def test_two_by_two_study_on_two_workers_then_resume(networks, tmp_path):
     assert any(p.name == "rmse_lat_m.png" for p in written)
 
 
+@pytest.mark.slow
 def test_a_failing_run_is_recorded_and_the_rest_complete(networks, tmp_path):
     study = load_study(study_file(tmp_path, networks["grid3"],
                                   '"ego.route" = [["A0B0", "B0C0"], ["A0B0", "NOPE"]]\n'
@@ -64,6 +66,7 @@ def test_a_failing_run_is_recorded_and_the_rest_complete(networks, tmp_path):
     assert (out / rows[0]["run"] / "summary.json").stat().st_mtime_ns == stamp
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_local_results(networks, tmp_path):
     from dask.distributed import LocalCluster
 

@@ -73,11 +73,11 @@ class TwoLegs:
 
 
 def test_stop_and_go_through_zero_speed_stays_finite():
-    from sumo_lpv.planning.path import CurvatureSegment, Path
+    from sumo_lpv.planning.path import ArcPath, CurvatureSegment
 
     first = Trajectory.plan(straight(40.0), SpeedLimits(), SteadySlip.of(P), dwell_s=5.0)
     x, y, heading, _, _ = first.path.at(first.path.length)
-    second_path = Path.from_segments([CurvatureSegment(10.0), CurvatureSegment(40.0, 1 / 30)],
+    second_path = ArcPath.from_segments([CurvatureSegment(10.0), CurvatureSegment(40.0, 1 / 30)],
                                      x0=x, y0=y, heading0=heading)
     second = Trajectory.plan(second_path, SpeedLimits(), SteadySlip.of(P))
     controller = LPVCascade()

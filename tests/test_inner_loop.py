@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 from numba import njit
 
+from sumo_lpv.columns import TRAJECTORY_COLUMNS
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.ego import planner_limits
 from sumo_lpv.inner_loop import InnerLoop
 from sumo_lpv.jit import bind
-from sumo_lpv.outputs import TRAJECTORY_COLUMNS, TrajectoryWriter
+from sumo_lpv.outputs import TrajectoryWriter
 from sumo_lpv.planning.local_planner import (
     LocalPlanner,
     Traffic,
@@ -75,12 +76,19 @@ def _scaled_sum(a, factor):
     return a.sum() * factor
 
 
-def test_bound_entry_point_gives_the_dispatcher_results():
+def test_bound_function_gives_the_dispatcher_results():
     floats = np.arange(4.0)
-    entry = bind(_scaled_sum, floats, 2.0)
-    assert entry is not _scaled_sum  # numba's entry point, not the fallback
-    assert entry(floats, 2.0) == _scaled_sum(floats, 2.0) == 12.0
-    assert entry(np.arange(6.0), 0.5) == 7.5
+    bound = bind(_scaled_sum, floats, per_call=(2.0,))
+    assert bound(2.0) == _scaled_sum(floats, 2.0) == 12.0
+    floats[:] = 1.0  # the bound array is the caller's: updated in place, read as it is now
+    assert bound(0.5) == 2.0
+    assert bound(3) == 12.0  # a number of another type is converted by value
+
+
+def test_bind_refuses_arrays_per_call():
+    """An array of another dtype than the one bound would be misread: arrays are bound."""
+    with pytest.raises(TypeError, match="bundles"):
+        bind(_scaled_sum, per_call=(np.arange(4.0), 2.0))
 
 
 def test_envelope_reaches_a_stop_between_grid_points_exactly():

@@ -80,8 +80,8 @@ def test_dynamic_model_shape_and_integrator():
     assert np.allclose(A[:3, 4], models.vehicle_B(P, 5.0, 0.6 - models.DEFAULT_SIGMA_OFFSET)[:, 1])
 
 
-def test_feedforward_gives_unit_dc_gain(fresh_design):
-    K = fresh_design.dynamic.schedule().gain((7.0, 0.7))
+def test_feedforward_gives_unit_dc_gain(shipped_design):
+    K = shipped_design.dynamic.schedule().gain((7.0, 0.7))
     A5 = models.filtered_A(P, 7.0, 0.7 - models.DEFAULT_SIGMA_OFFSET, 10.0)
     B5 = models.filtered_B(10.0)
     N = models.feedforward_gain(A5, B5, K[:, :5])

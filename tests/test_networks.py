@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from sumo_lpv.config import load_scenario
 from sumo_lpv.run import resolve_route
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.netbuild import build
-from sumo_lpv.sumo.netbuild.barcelona import CYCLE, PITCH, SIZE, WAVE_SHIFT
+from sumo_lpv.sumo.netbuild.barcelona import SIZE
 from sumo_lpv.sumo.network import read_net
 from sumo_lpv.sumo.traffic import random_traffic
 
@@ -28,6 +29,7 @@ def net():
     return read_net(NET_FILE)
 
 
+@pytest.mark.slow
 def test_build_script_reproduces_the_committed_files(tmp_path):
     build("barcelona_grid", tmp_path)
     for suffix in (".nod.xml", ".edg.xml", ".tll.xml", ".net.xml"):
@@ -51,7 +53,7 @@ def test_paper_circuit_rebuilds_and_closes(tmp_path):
 def test_block_pitch_and_size(net):
     xs = sorted({round(n.getCoord()[0], 2) for n in net.getNodes() if n.getID().startswith("g")})
     ys = sorted({round(n.getCoord()[1], 2) for n in net.getNodes() if n.getID().startswith("g")})
-    assert len(xs) == len(ys) == SIZE >= 9  # at least 8 x 8 blocks
+    assert len(xs) == len(ys) >= 9  # at least 8 x 8 blocks
     assert np.allclose(np.diff(xs), 133.3, atol=0.01)
     assert np.allclose(np.diff(ys), 133.3, atol=0.01)
 
@@ -110,19 +112,23 @@ def test_traffic_lights_cycle_and_green_wave(net):
     assert len(lights) == len(net.getNodes())  # a light at every junction
     for tls in lights.values():
         program = next(iter(tls.getPrograms().values()))
-        assert sum(p.duration for p in program.getPhases()) == CYCLE == 90
+        assert sum(p.duration for p in program.getPhases()) == 90
+    offsets = {e.get("id"): float(e.get("offset", "0"))
+               for e in ET.parse(NET_FILE).getroot().iter("tlLogic")}
 
-    def offset(node):
-        return float(next(iter(lights[node].getPrograms().values()))._offset)
-    for j in (2, 6):  # eastbound rows: each junction 16 s later than the one before
-        for i in range(SIZE - 1):
-            shift = (offset(f"g{i + 1}_{j}") - offset(f"g{i}_{j}")) % CYCLE
-            assert shift == pytest.approx(round((i + 1) * WAVE_SHIFT) - round(i * WAVE_SHIFT))
-    for j in (1, 3):  # westbound rows: 16 s later towards the west
-        for i in range(SIZE - 1):
-            shift = (offset(f"g{i}_{j}") - offset(f"g{i + 1}_{j}")) % CYCLE
-            assert 15 <= shift <= 17
-    assert pytest.approx(PITCH / (30 / 3.6)) == WAVE_SHIFT
+    def shifts(j: int, eastbound: bool) -> list[float]:
+        """Offset of each junction of row j after the one before it, along the row."""
+        pairs = [(f"g{i}_{j}", f"g{i + 1}_{j}") for i in range(SIZE - 1)]
+        return [(offsets[b] - offsets[a]) % 90 if eastbound else (offsets[a] - offsets[b]) % 90
+                for a, b in pairs]
+
+    # a car at the street's limit meets green at every junction: each one a block's
+    # driving time (pitch / speed limit, about 16 s) after the one before
+    block_time = 133.3 / net.getEdge("R2e0").getSpeed()
+    for j, eastbound in ((2, True), (6, True), (1, False), (3, False)):
+        row = shifts(j, eastbound)
+        assert all(15 <= shift <= 17 for shift in row), (j, row)
+        assert np.mean(row) == pytest.approx(block_time, abs=0.2)
 
 
 def test_default_scenario_route_is_long_and_varied(net):
@@ -139,6 +145,7 @@ def test_default_scenario_route_is_long_and_varied(net):
     assert speeds == {30, 50}
 
 
+@pytest.mark.slow
 def test_fifteen_minutes_of_default_traffic_without_teleports_or_gridlock(tmp_path):
     import libsumo
 

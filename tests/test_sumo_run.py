@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from shapely.geometry import LineString, Point
 
+from sumo_lpv.columns import TRAJECTORY_COLUMNS
 from sumo_lpv.config import load_scenario
-from sumo_lpv.outputs import TRAJECTORY_COLUMNS
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import ApiBackend
 from sumo_lpv.sumo.conventions import (
@@ -173,6 +173,7 @@ def cli(*args, cwd=None) -> subprocess.CompletedProcess:
                           text=True, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_cli_run_on_a_network_folder_writes_every_output_and_replays(tmp_path):
     root = Path(__file__).resolve().parents[1]
     out = tmp_path / "run"

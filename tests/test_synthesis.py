@@ -24,6 +24,7 @@ from sumo_lpv.lpv.paper_gains import DYNAMIC_TABLE, KINEMATIC_TABLE, vertex_gain
 from sumo_lpv.lpv.synthesis import PoleRegion, SynthesisError, synthesize
 
 
+@pytest.mark.slow
 def test_both_syntheses_solve_and_verify(fresh_design):
     for name in ("kinematic", "dynamic"):
         loop = getattr(fresh_design, name)
@@ -45,6 +46,7 @@ def test_kinematic_beta_above_the_feasible_limit_is_a_clear_error():
                    np.diag(settings.r), PoleRegion(0.2, 3.0))
 
 
+@pytest.mark.slow
 def test_vertex_gains_place_the_poles_in_the_strip(fresh_design):
     for A, K in zip(kinematic_vertex_As(fresh_design.settings.kinematic),
                     fresh_design.kinematic.gains, strict=True):
@@ -53,6 +55,7 @@ def test_vertex_gains_place_the_poles_in_the_strip(fresh_design):
         assert poles.real.min() >= -3.0 - 1e-6
 
 
+@pytest.mark.slow
 def test_verification_catches_a_bad_design():
     settings = DesignSettings()
     zero_k = LoopDesign(settings.kinematic.polytope(), np.zeros((8, 2, 3)), None)
@@ -66,6 +69,7 @@ def test_verification_catches_a_bad_design():
     assert report["dynamic"].spectral_radius > 1.0
 
 
+@pytest.mark.slow
 def test_paper_kinematic_table_meets_the_strip():
     settings = DesignSettings()
     paper_k = LoopDesign(settings.kinematic.polytope(),
@@ -75,18 +79,48 @@ def test_paper_kinematic_table_meets_the_strip():
     assert verify_design(settings, paper_k, paper_d)["kinematic"].passed
 
 
+OBJECTIVE_RTOL = 1e-5
+"""Objectives of the shipped and a fresh design agree to this (seen: 1e-7 across CPUs)."""
+CIRCUIT_RTOL = 0.03
+"""Their circuit RMSEs agree to this (seen: 0.8 % for gains 0.84 % apart)."""
+
+
+def _circuit_rmse(design: Design) -> np.ndarray:
+    """(speed, yaw rate, lateral) RMSE of the cascade with ``design`` on the paper circuit."""
+    from sumo_lpv.closed_loop import simulate, tracking_metrics
+    from sumo_lpv.control.cascade import LPVCascade
+    from sumo_lpv.planning.slip import SteadySlip
+    from sumo_lpv.planning.speed_profile import SpeedLimits
+    from sumo_lpv.planning.synthetic import paper_circuit
+    from sumo_lpv.planning.trajectory import Trajectory
+
+    controller = LPVCascade(design=design)
+    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(design.settings
+                                                                               .vehicle))
+    m = tracking_metrics(simulate(controller, trajectory, design.settings.vehicle))
+    return np.array([m.rmse_speed_mps, m.rmse_yaw_rate_radps, m.rmse_lat_m])
+
+
+@pytest.mark.slow
 def test_shipped_design_is_current_and_verifies(shipped_design, fresh_design):
+    """The shipped design is what the default settings give on this machine, in what
+    matters: both verify, the objectives agree and so does the closed loop. (The optimum
+    is flat: on another CPU the solver lands on gains about 1 % away with the same
+    objective, so the gains themselves are not compared.)"""
     assert shipped_design.settings.key() == DesignSettings().key()
-    assert shipped_design.passed
+    assert shipped_design.passed and fresh_design.passed
     rerun = verify_design(shipped_design.settings, shipped_design.kinematic,
                           shipped_design.dynamic)
     assert all(r.passed for r in rerun.values())
     for name in ("kinematic", "dynamic"):
         shipped, fresh = getattr(shipped_design, name), getattr(fresh_design, name)
-        rel = np.linalg.norm(shipped.gains - fresh.gains) / np.linalg.norm(fresh.gains)
-        assert rel < 1e-3, name
+        assert shipped.objective_value == pytest.approx(fresh.objective_value,
+                                                        rel=OBJECTIVE_RTOL), name
+    np.testing.assert_allclose(_circuit_rmse(shipped_design), _circuit_rmse(fresh_design),
+                               rtol=CIRCUIT_RTOL)
 
 
+@pytest.mark.slow
 def test_design_round_trips_through_json(fresh_design, tmp_path):
     path = tmp_path / "d.json"
     fresh_design.save(path)
@@ -97,6 +131,7 @@ def test_design_round_trips_through_json(fresh_design, tmp_path):
     assert again.verification == fresh_design.verification
 
 
+@pytest.mark.slow
 def test_custom_settings_are_synthesised_once_then_cached(tmp_path):
     base = DesignSettings()
     settings = dataclasses.replace(
@@ -115,6 +150,7 @@ def test_shipped_file_exists():
     assert SHIPPED_DESIGN.exists()
 
 
+@pytest.mark.slow
 def test_synthesize_json_prints_one_object(capsys):
     assert main(["synthesize", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)

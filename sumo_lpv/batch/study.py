@@ -20,8 +20,6 @@ from pathlib import Path
 
 from sumo_lpv.config import ConfigError, read_toml, scenario_from_dict
 
-STUDY_KEYS = ("scheduler", "workers")  # study settings, not scenario keys
-
 
 @dataclass(frozen=True)
 class RunSpec:

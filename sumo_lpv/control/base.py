@@ -7,8 +7,10 @@ from typing import NamedTuple, Protocol
 
 from numba import njit
 
+from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.planning.reference import ReferencePoint
 from sumo_lpv.vehicle.model import VehicleState
+from sumo_lpv.vehicle.params import VehicleParams
 
 
 class Actuation(NamedTuple):
@@ -18,15 +20,41 @@ class Actuation(NamedTuple):
     steer: float
 
 
+HOLD_BELOW = 0.5
+"""Speed [m/s] below which a car whose reference stands is braked and held."""
+HOLD_FORCE = 500.0
+"""Brake force [N] that holds the car at a standstill."""
+
+
 class Controller(Protocol):
     """Called once per inner sample (``sample_time_s``) with the measured state."""
 
-    name: str
-    sample_time_s: float
-    saturation_count: int
+    @property
+    def name(self) -> str:
+        """The controller's name in scenarios (``control.registry.NAMES``)."""
 
-    def follow(self, path) -> None:
-        """The path being tracked (``planning.Path``); geometric trackers steer from it."""
+    @property
+    def params(self) -> VehicleParams:
+        """The vehicle it is designed for (and that its plant is built from)."""
+
+    @property
+    def sample_time_s(self) -> float:
+        """Inner sample time, s."""
+
+    @property
+    def saturation_count(self) -> int:
+        """Samples whose commands hit an actuator limit so far."""
+
+    @property
+    def scheduling_clamped_count(self) -> int:
+        """Samples whose scheduling point lay outside the design polytope (0 unscheduled)."""
+
+    @property
+    def design_key(self) -> str | None:
+        """Key of the LMI design it runs (``DesignSettings.key``), None for no design."""
+
+    def follow(self, path: ArcPath) -> None:
+        """The path being tracked; geometric trackers steer from it."""
 
     def reset(self, state: VehicleState) -> None:
         """Forget all internal state and start from ``state``."""

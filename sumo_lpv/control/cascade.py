@@ -8,14 +8,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from sumo_lpv.control.base import Actuation, ReferencePoint
+from sumo_lpv.control.base import HOLD_BELOW, Actuation, ReferencePoint
 from sumo_lpv.control.dynamic import DynamicGains, DynamicLPV, dynamic_step
 from sumo_lpv.control.kinematic import KinematicGains, KinematicLPV, kinematic_feedback
 from sumo_lpv.lpv.design import Design, load_design, sample_time_ratio
+from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.vehicle.model import VehicleState
-
-HOLD_BELOW = 0.5
-"""Speed [m/s] below which a car with a standing reference is braked and held."""
 
 
 class CascadeParts(NamedTuple):
@@ -84,8 +82,12 @@ class LPVCascade:
         self.parts = CascadeParts(self.kinematic.gains, self.dynamic.gains, self.outer_every,
                                   np.zeros(6))
 
-    def follow(self, path) -> None:
+    def follow(self, path: ArcPath) -> None:
         """The cascade needs only the reference points, not the path."""
+
+    @property
+    def design_key(self) -> str:
+        return self.design.settings.key()
 
     @property
     def saturation_count(self) -> int:

@@ -21,13 +21,11 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from sumo_lpv.control.base import HOLD_FORCE
 from sumo_lpv.lpv.feedforward import FeedforwardGrid, feedforward_at, feedforward_grid
 from sumo_lpv.lpv.gain_schedule import GainSchedule, GainTable, interpolate_gain
 from sumo_lpv.vehicle.model import VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
-
-HOLD_FORCE = 500.0
-"""Brake force [N] that holds the car at a standstill."""
 
 
 class DynamicGains(NamedTuple):
@@ -116,16 +114,6 @@ class DynamicLPV:
             sigma_offset, 1.0 - math.exp(-filter_gain * sample_time_s), sample_time_s,
             params.mass, params.min_force, params.max_force, params.max_steer,
             np.zeros(3), np.zeros(2, dtype=np.int64), np.empty(12))
-
-    @property
-    def force(self) -> float:
-        """Filter state: the applied rear force, N."""
-        return float(self.gains.memory[0])
-
-    @property
-    def steer(self) -> float:
-        """Filter state: the applied steering, rad."""
-        return float(self.gains.memory[1])
 
     @property
     def saturation_count(self) -> int:

@@ -7,30 +7,35 @@ the rear force; the reference point gives the speed and acceleration to track.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 
 from sumo_lpv.control.base import Actuation, wrap_angle
 from sumo_lpv.control.speed_pi import SpeedPI
-from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.planning.reference import ReferencePoint
 from sumo_lpv.vehicle.model import VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
 
 
-class _PathTracker:
+class _PathTracker(ABC):
+    """Steering from the path (``steer``), rear force from ``SpeedPI``."""
+
+    name = ""
     sample_time_s = 0.01
+    design_key = None
+    scheduling_clamped_count = 0
 
     def __init__(self, params: VehicleParams) -> None:
         self.params = params
         self.speed = SpeedPI(params, self.sample_time_s)
-        self.path: Path | None = None
+        self.path: ArcPath | None = None
         self._s = 0.0
-        self.scheduling_clamped_count = 0
 
     @property
     def saturation_count(self) -> int:
         return self.speed.saturation_count
 
-    def follow(self, path: Path) -> None:
+    def follow(self, path: ArcPath) -> None:
         self.path = path
 
     def reset(self, state: VehicleState) -> None:
@@ -38,10 +43,14 @@ class _PathTracker:
         self._s = self.path.project(state.x, state.y, 0.0, 50.0) if self.path else 0.0
 
     def step(self, state: VehicleState, reference: ReferencePoint) -> Actuation:
-        steer = self.steer(state) if self.path is not None else 0.0
+        steer = self.steer(state, self.path) if self.path is not None else 0.0
         limit = self.params.max_steer
         return Actuation(self.speed.force(state.speed, reference.speed, reference.accel),
                          min(max(steer, -limit), limit))
+
+    @abstractmethod
+    def steer(self, state: VehicleState, path: ArcPath) -> float:
+        """Steering angle [rad] towards ``path`` (before the limit)."""
 
 
 class PurePursuit(_PathTracker):
@@ -55,13 +64,13 @@ class PurePursuit(_PathTracker):
         super().__init__(params)
         self.gain, self.min_lookahead = lookahead_gain, min_lookahead
 
-    def steer(self, state: VehicleState) -> float:
+    def steer(self, state: VehicleState, path: ArcPath) -> float:
         p = self.params
         rx = state.x - p.b * math.cos(state.yaw)
         ry = state.y - p.b * math.sin(state.yaw)
-        self._s = self.path.project(rx, ry, self._s, 3.0)
+        self._s = path.project(rx, ry, self._s, 3.0)
         lookahead = max(self.min_lookahead, self.gain * state.speed)
-        tx, ty, *_ = self.path.at(self._s + lookahead)
+        tx, ty, *_ = path.at(self._s + lookahead)
         eta = wrap_angle(math.atan2(ty - ry, tx - rx) - state.yaw)
         distance = max(math.hypot(tx - rx, ty - ry), 1e-3)
         return math.atan2(2.0 * p.wheelbase * math.sin(eta), distance)
@@ -76,12 +85,12 @@ class Stanley(_PathTracker):
         super().__init__(params)
         self.gain, self.softening = gain, softening
 
-    def steer(self, state: VehicleState) -> float:
+    def steer(self, state: VehicleState, path: ArcPath) -> float:
         p = self.params
         fx = state.x + p.a * math.cos(state.yaw)
         fy = state.y + p.a * math.sin(state.yaw)
-        self._s = self.path.project(fx, fy, self._s, 3.0)
-        px, py, heading, *_ = self.path.at(self._s)
+        self._s = path.project(fx, fy, self._s, 3.0)
+        px, py, heading, *_ = path.at(self._s)
         # cross-track error, positive when the path is to the left of the front axle
         e = -math.sin(heading) * (px - fx) + math.cos(heading) * (py - fy)
         return wrap_angle(heading - state.yaw) + math.atan2(self.gain * e,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from sumo_lpv.control.base import HOLD_BELOW, HOLD_FORCE
 from sumo_lpv.vehicle.params import VehicleParams
 
 
@@ -29,7 +30,7 @@ class SpeedPI:
             self.integral += error * self.dt
         else:
             self.saturation_count += 1
-        if v_ref <= 0.0 and v < 0.5:
-            force = min(force, -500.0)  # hold the brake when the reference stands
+        if v_ref <= 0.0 and v < HOLD_BELOW:  # the reference stands: brake and hold
+            force = min(force, -HOLD_FORCE)
             self.integral = 0.0
         return force

@@ -29,6 +29,9 @@ KINEMATIC_SCHEDULING = ("v_d", "omega", "theta_e")
 DYNAMIC_SCHEDULING = ("v", "sigma")
 DYNAMIC_STATE = ("v", "alpha", "omega", "F_xR", "delta", "i_p")
 SHIPPED_DESIGN = Path(__file__).with_name("data") / "default_design.json"
+DESIGN_ENV = "SUMO_LPV_DESIGN"
+"""Environment variable naming a design file to use instead of the shipped one (for the
+settings it was made with), e.g. one written by ``sumo-lpv synthesize --save``."""
 
 
 @dataclass(frozen=True)
@@ -276,13 +279,19 @@ def cache_dir() -> Path:
 
 
 def load_design(settings: DesignSettings | None = None, cache: Path | None = None) -> Design:
-    """The shipped design for default settings, else a cached or freshly synthesised one."""
+    """The design of ``settings`` (default: the default settings): the file named by
+    ``$SUMO_LPV_DESIGN`` or the shipped one when it was made with these settings, else a
+    cached or freshly synthesised one."""
     settings = settings or DesignSettings()
     key = settings.key()
-    if SHIPPED_DESIGN.exists():
-        shipped = Design.load(SHIPPED_DESIGN)
-        if shipped.settings.key() == key:
-            return shipped
+    given = os.environ.get(DESIGN_ENV)
+    if given and not Path(given).is_file():
+        raise FileNotFoundError(f"${DESIGN_ENV} names {given}, which is not a file")
+    for candidate in ([Path(given)] if given else []) + [SHIPPED_DESIGN]:
+        if candidate.exists():
+            design = Design.load(candidate)
+            if design.settings.key() == key:
+                return design
     path = (cache or cache_dir()) / f"{key}.json"
     if path.exists():
         return Design.load(path)

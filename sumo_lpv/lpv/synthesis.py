@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -72,6 +73,38 @@ class SynthesisResult:
     solve_time_s: float
 
 
+@dataclass(frozen=True)
+class _Scaled:
+    """The problem data in scaled coordinates x = S_x x~, u = S_u u~."""
+
+    As: list[np.ndarray]
+    B: np.ndarray
+    Q_half: np.ndarray
+    R_half: np.ndarray
+    Sx: np.ndarray
+    Su: np.ndarray
+
+    @classmethod
+    def of(cls, A_vertices: list[np.ndarray], B: np.ndarray, Q: np.ndarray, R: np.ndarray,
+           state_scale: np.ndarray | None, input_scale: np.ndarray | None) -> _Scaled:
+        n, m = B.shape
+        Sx = np.diag(state_scale if state_scale is not None else np.ones(n))
+        Su = np.diag(input_scale if input_scale is not None else np.ones(m))
+        Sx_inv = np.linalg.inv(Sx)
+        return cls([Sx_inv @ A @ Sx for A in A_vertices], Sx_inv @ B @ Su,
+                    np.linalg.cholesky(Sx @ Q @ Sx + 1e-12 * np.eye(n)).T,
+                    np.linalg.cholesky(Su @ R @ Su).T, Sx, Su)
+
+    def A(self, A: np.ndarray) -> np.ndarray:
+        """A physical A in scaled coordinates."""
+        return np.linalg.inv(self.Sx) @ A @ self.Sx
+
+    def gains(self, W: list[Any], P: np.ndarray) -> np.ndarray:
+        """K_i = S_u (W_i P^-1) S_x^-1 of the solved W_i, physical units."""
+        P_inv, Sx_inv = np.linalg.inv(P), np.linalg.inv(self.Sx)
+        return np.array([self.Su @ (Wi.value @ P_inv) @ Sx_inv for Wi in W])
+
+
 def synthesize(
     A_vertices: list[np.ndarray],
     B: np.ndarray,
@@ -89,60 +122,78 @@ def synthesize(
 
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
-    n, m = B.shape
-    Sx = np.diag(state_scale if state_scale is not None else np.ones(n))
-    Su = np.diag(input_scale if input_scale is not None else np.ones(m))
-    Sx_inv = np.linalg.inv(Sx)
-    As = [Sx_inv @ A @ Sx for A in A_vertices]
-    Bs = Sx_inv @ B @ Su
-    Qs = Sx @ Q @ Sx
-    Rs = Su @ R @ Su
-    Q_half = np.linalg.cholesky(Qs + 1e-12 * np.eye(n)).T
-    R_half = np.linalg.cholesky(Rs).T
-
+    data = _Scaled.of(A_vertices, B, Q, R, state_scale, input_scale)
+    n, m = data.B.shape
     P = cp.Variable((n, n), symmetric=True)
-    W = [cp.Variable((m, n)) for _ in As]
-    Y = cp.Variable((m, m), symmetric=True)
-    I_n = np.eye(n)
-
-    # Each closed-loop "A P + B W" term: vertices, then interior points with blended W.
-    loops = [A @ P + Bs @ Wi for A, Wi in zip(As, W, strict=True)]
+    W = [cp.Variable((m, n)) for _ in data.As]
+    # each closed-loop "A P + B W" term: vertices, then interior points with blended W
+    loops = [A @ P + data.B @ Wi for A, Wi in zip(data.As, W, strict=True)]
     for point in interior or []:
-        A = Sx_inv @ point.A @ Sx
-        loops.append(A @ P + Bs @ sum(float(w) * Wi for w, Wi in zip(point.weights, W,
-                                                                         strict=True)))
+        blended = sum(float(w) * Wi for w, Wi in zip(point.weights, W, strict=True))
+        loops.append(data.A(point.A) @ P + data.B @ blended)
+    problem = _problem(objective, data, P, W, loops, _region_lmis(loops, P, region))
+    solver, elapsed = _solve(problem, P, solvers, f"LMI synthesis ({objective}, region "
+                                                  f"{region})")
+    value = np.asarray(P.value)  # _solve checked that P has one
+    Pv = 0.5 * (value + value.T)
+    return SynthesisResult(gains=data.gains(W, Pv),
+                           P=data.Sx @ Pv @ data.Sx, objective=objective,
+                           objective_value=float(problem.value), solver=solver,
+                           status=problem.status, solve_time_s=elapsed)
 
-    def he(M):
-        return M + M.T
 
-    # Matrices that must be negative semidefinite (region LMIs), built once.
+def _he(M: Any) -> Any:
+    return M + M.T
+
+
+def _region_lmis(loops: list[Any], P: Any, region: PoleRegion) -> list[Any]:
+    """The matrices that must be negative semidefinite for the pole region."""
+    import cvxpy as cp
+
     negative = []
     for M in loops:
-        negative.append(he(M) + 2 * region.min_decay * P)
+        negative.append(_he(M) + 2 * region.min_decay * P)
         if region.max_decay is not None:
-            negative.append(-(he(M) + 2 * region.max_decay * P))
-        if region.disk_center is not None:
+            negative.append(-(_he(M) + 2 * region.max_decay * P))
+        if region.disk_center is not None and region.disk_radius is not None:
             shifted = M + region.disk_center * P
             negative.append(cp.bmat([[-region.disk_radius * P, shifted],
                                      [shifted.T, -region.disk_radius * P]]))
+    return negative
 
-    def schur(Wi, Ymat):
-        return cp.bmat([[Ymat, R_half @ Wi], [(R_half @ Wi).T, P]])
 
-    constraints = []
+def _problem(objective: str, data: _Scaled, P: Any, W: list[Any], loops: list[Any],
+             negative: list[Any]) -> Any:
+    """The cvxpy problem of ``objective`` (see the module docstring)."""
+    import cvxpy as cp
+
+    n, m = data.B.shape
+
+    def schur(Wi: Any, Y: Any) -> Any:
+        block = cp.bmat([[Y, data.R_half @ Wi], [(data.R_half @ Wi).T, P]])
+        return 0.5 * (block + block.T)
+
+    def sym(N: Any) -> Any:
+        return 0.5 * (N + N.T)
+
     if objective == "h2":
-        constraints += [0.5 * (N + N.T) << 0 for N in negative]
-        constraints += [0.5 * (he(M) + I_n + (he(M) + I_n).T) << 0 for M in loops]
-        constraints += [0.5 * (schur(Wi, Y) + schur(Wi, Y).T) >> 0 for Wi in W]
-        constraints += [P >> 1e-9 * I_n]
-        problem = cp.Problem(cp.Minimize(cp.trace(Q_half @ P @ Q_half.T) + cp.trace(Y)),
-                             constraints)
-    else:
-        I_m = np.eye(m)
-        terms = [cp.log_det(-0.5 * (N + N.T)) for N in negative]
-        terms += [cp.log_det(0.5 * (schur(Wi, I_m) + schur(Wi, I_m).T)) for Wi in W]
-        terms += [cp.log_det(P)]
-        problem = cp.Problem(cp.Maximize(sum(terms)), [cp.trace(P) == n])
+        Y = cp.Variable((m, m), symmetric=True)
+        constraints = [sym(N) << 0 for N in negative]
+        constraints += [sym(_he(M) + np.eye(n)) << 0 for M in loops]
+        constraints += [schur(Wi, Y) >> 0 for Wi in W]
+        constraints += [P >> 1e-9 * np.eye(n)]
+        cost = cp.trace(data.Q_half @ P @ data.Q_half.T) + cp.trace(Y)
+        return cp.Problem(cp.Minimize(cost), constraints)
+    terms = [cp.log_det(-sym(N)) for N in negative]
+    terms += [cp.log_det(schur(Wi, np.eye(m))) for Wi in W]
+    terms += [cp.log_det(P)]
+    return cp.Problem(cp.Maximize(sum(terms)), [cp.trace(P) == n])
+
+
+def _solve(problem: Any, P: Any, solvers: tuple[str, ...], what: str) -> tuple[str, float]:
+    """Try ``solvers`` in turn: (solver, solve time [s]) of the first that solves with
+    P > 0; SynthesisError naming why each one failed otherwise."""
+    import cvxpy as cp
 
     installed = set(cp.installed_solvers())
     errors = []
@@ -157,23 +208,10 @@ def synthesize(
             errors.append(f"{solver}: {exc}")
             continue
         elapsed = time.perf_counter() - start
-        if problem.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) and P.value is not None:
-            Pv = 0.5 * (P.value + P.value.T)
-            if np.linalg.eigvalsh(Pv).min() <= 0:
-                errors.append(f"{solver}: P is not positive definite")
-                continue
-            Pinv = np.linalg.inv(Pv)
-            gains = np.array([Su @ (Wi.value @ Pinv) @ Sx_inv for Wi in W])
-            return SynthesisResult(
-                gains=gains,
-                P=Sx @ Pv @ Sx,
-                objective=objective,
-                objective_value=float(problem.value),
-                solver=solver,
-                status=problem.status,
-                solve_time_s=elapsed,
-            )
-        errors.append(f"{solver}: {problem.status}")
-    raise SynthesisError(
-        f"LMI synthesis ({objective}, region {region}) failed: " + "; ".join(errors)
-    )
+        if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or P.value is None:
+            errors.append(f"{solver}: {problem.status}")
+        elif np.linalg.eigvalsh(0.5 * (P.value + P.value.T)).min() <= 0:
+            errors.append(f"{solver}: P is not positive definite")
+        else:
+            return solver, elapsed
+    raise SynthesisError(f"{what} failed: " + "; ".join(errors))

@@ -58,6 +58,23 @@ def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]
     return E[:n, :n], E[:n, n:]
 
 
+class _Worst:
+    """The worst value of one check over the grid, and where it was."""
+
+    def __init__(self, larger_is_worse: bool = True) -> None:
+        self.sign = 1.0 if larger_is_worse else -1.0
+        self.value = -np.inf * self.sign
+        self.point: np.ndarray | None = None
+
+    def see(self, value: float, point: np.ndarray) -> None:
+        if self.sign * value > self.sign * self.value:
+            self.value, self.point = value, point
+
+    @property
+    def at(self) -> list[float]:
+        return [float(v) for v in self.point] if self.point is not None else []
+
+
 def verify_loop(
     A_of: Callable[[np.ndarray], np.ndarray],
     B: np.ndarray,
@@ -69,59 +86,52 @@ def verify_loop(
     sample_time_s: float,
 ) -> LoopReport:
     """Check the design of one loop on ``grid`` (rows are scheduling points)."""
-    slow = (-np.inf, None)
-    fast = (np.inf, None)
-    cert = (-np.inf, None)
-    radius = (-np.inf, None)
+    slow, fast, cert, radius = _Worst(), _Worst(larger_is_worse=False), _Worst(), _Worst()
     p_norm = float(np.linalg.eigvalsh(P).max()) if P is not None else 1.0
     for point in grid:
         A = A_of(point)
         K = schedule.gain(tuple(point))
         Acl = A + B @ K
         poles = np.linalg.eigvals(Acl)
-        if poles.real.max() > slow[0]:
-            slow = (float(poles.real.max()), point)
-        if poles.real.min() < fast[0]:
-            fast = (float(poles.real.min()), point)
+        slow.see(float(poles.real.max()), point)
+        fast.see(float(poles.real.min()), point)
         if P is not None:
             H = Acl @ P + P @ Acl.T + 2 * min_decay * P
-            margin = float(np.linalg.eigvalsh(0.5 * (H + H.T)).max()) / p_norm
-            if margin > cert[0]:
-                cert = (margin, point)
+            cert.see(float(np.linalg.eigvalsh(0.5 * (H + H.T)).max()) / p_norm, point)
         Phi, Gamma = zoh(A, B, sample_time_s)
-        rho = float(np.abs(np.linalg.eigvals(Phi + Gamma @ K)).max())
-        if rho > radius[0]:
-            radius = (rho, point)
-    def at(entry):
-        return [float(v) for v in entry[1]] if entry[1] is not None else []
-
-    failures = []
-    scale = max(1.0, abs(min_decay), abs(max_decay or 0.0))
-    if slow[0] > -min_decay + TOLERANCE * scale:
-        failures.append(f"slowest pole Re {slow[0]:.4g} > -{min_decay} at {at(slow)}")
-    if max_decay is not None and fast[0] < -max_decay - TOLERANCE * scale:
-        failures.append(f"fastest pole Re {fast[0]:.4g} < -{max_decay} at {at(fast)}")
-    if P is not None and cert[0] > TOLERANCE:
-        failures.append(f"Lyapunov certificate violated ({cert[0]:.3g}) at {at(cert)}")
-    if radius[0] >= 1.0:
-        failures.append(
-            f"discrete loop at {sample_time_s} s unstable (rho {radius[0]:.4f}) "
-            f"at {at(radius)}"
-        )
-
+        radius.see(float(np.abs(np.linalg.eigvals(Phi + Gamma @ K)).max()), point)
+    failures = _failures(slow, fast, cert if P is not None else None, radius, min_decay,
+                         max_decay, sample_time_s)
     return LoopReport(
         points=len(grid),
-        slowest_pole_real=slow[0],
-        slowest_at=at(slow),
-        fastest_pole_real=fast[0],
-        fastest_at=at(fast),
-        certificate_margin=cert[0] if P is not None else float("nan"),
-        certificate_at=at(cert),
-        spectral_radius=radius[0],
-        spectral_radius_at=at(radius),
+        slowest_pole_real=slow.value,
+        slowest_at=slow.at,
+        fastest_pole_real=fast.value,
+        fastest_at=fast.at,
+        certificate_margin=cert.value if P is not None else float("nan"),
+        certificate_at=cert.at,
+        spectral_radius=radius.value,
+        spectral_radius_at=radius.at,
         sample_time_s=sample_time_s,
         min_decay=min_decay,
         max_decay=max_decay,
         passed=not failures,
         failures=failures,
     )
+
+
+def _failures(slow: _Worst, fast: _Worst, cert: _Worst | None, radius: _Worst,
+              min_decay: float, max_decay: float | None, sample_time_s: float) -> list[str]:
+    """What the worst values violate (``TOLERANCE`` relative to the decay rates)."""
+    failures = []
+    scale = max(1.0, abs(min_decay), abs(max_decay or 0.0))
+    if slow.value > -min_decay + TOLERANCE * scale:
+        failures.append(f"slowest pole Re {slow.value:.4g} > -{min_decay} at {slow.at}")
+    if max_decay is not None and fast.value < -max_decay - TOLERANCE * scale:
+        failures.append(f"fastest pole Re {fast.value:.4g} < -{max_decay} at {fast.at}")
+    if cert is not None and cert.value > TOLERANCE:
+        failures.append(f"Lyapunov certificate violated ({cert.value:.3g}) at {cert.at}")
+    if radius.value >= 1.0:
+        failures.append(f"discrete loop at {sample_time_s} s unstable (rho "
+                        f"{radius.value:.4f}) at {radius.at}")
+    return failures

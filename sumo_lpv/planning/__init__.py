@@ -1,6 +1,6 @@
 """Route -> continuous centre-line -> references (pose, speed, yaw rate)."""
 
-from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.planning.trajectory import Trajectory
 
-__all__ = ["Path", "Trajectory"]
+__all__ = ["ArcPath", "Trajectory"]

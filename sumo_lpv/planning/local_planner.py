@@ -84,49 +84,79 @@ def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, previe
     return v_env, a_env, envelope_at(grid, v2, s)[0]
 
 
+class PlanState(NamedTuple):
+    """What ``plan_target`` reads and updates: the reference car (s [m], v [m/s], a [m/s^2]),
+    its ``target`` (see ``reference_car_step``), the path grid [m] with its speed cap [m/s],
+    the limits and the end of the path [m]."""
+
+    car: np.ndarray
+    target: np.ndarray
+    s_grid: np.ndarray
+    cap: np.ndarray
+    limits: PlannerLimits
+    end: float
+
+
+class Conditions(NamedTuple):
+    """``Traffic`` as the compiled planner reads it (numbers only), for the ego at ``s_ego``
+    [m] with speed ``v_ego`` [m/s]; ``decided``: the reference already stops for this light."""
+
+    s_ego: float
+    v_ego: float
+    leader_gap: float
+    leader_speed: float
+    side_gap: float
+    side_speed: float
+    light_distance: float
+    light_red: bool
+    light_amber: bool
+    decided: bool
+    yield_distance: float
+
+
 @njit(cache=True)
-def plan_target(car, target, s_grid, cap, lim, end, s_ego, v_ego, leader_gap, leader_speed,
-                side_gap, side_speed, light_distance, light_red, light_amber, decided,
-                yield_distance):
-    """Set the reference car's ``target`` for the next kinematic period (see the module
-    docstring); ``car`` restarts from the ego (``s_ego`` m, ``v_ego`` m/s) when it is more
-    than ``RESYNC_DISTANCE`` away. Distances are those of ``Traffic``; ``decided``: the
-    reference already stops for this light. Returns whether it stops for the light."""
-    if abs(car[0] - s_ego) > RESYNC_DISTANCE:
-        car[0], car[1], car[2] = s_ego, v_ego, 0.0
+def plan_target(plan, c):
+    """Set the reference car's ``plan.target`` for the next kinematic period (see the module
+    docstring) under ``Conditions`` ``c``; ``plan.car`` restarts from the ego when it is more
+    than ``RESYNC_DISTANCE`` away. Returns whether it stops for the light."""
+    car, lim = plan.car, plan.limits
+    if abs(car[0] - c.s_ego) > RESYNC_DISTANCE:
+        car[0], car[1], car[2] = c.s_ego, c.v_ego, 0.0
     s, v = car[0], car[1]
-    stop_at = end
+    stop_at = plan.end
     # traffic light: stop on red; on amber only when a comfortable stop is possible
     stops_for_light = False
-    if light_distance < np.inf:
-        line = s_ego + light_distance - lim.stop_line_margin
+    if c.light_distance < np.inf:
+        line = c.s_ego + c.light_distance - lim.stop_line_margin
         rest = max(line - s, 1e-3)
         comfortable = v * v <= 2.0 * lim.speed.max_decel * rest
         possible = v * v <= 2.0 * lim.emergency_decel * rest
-        if (light_red and (possible or decided)) or (light_amber and (comfortable or decided)):
+        if ((c.light_red and (possible or c.decided))
+                or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
             stop_at = min(stop_at, line)
     # a junction conflict where a priority foe comes: wait before it if braking can
-    if yield_distance < np.inf:
-        line = s_ego + yield_distance - lim.stop_line_margin
+    if c.yield_distance < np.inf:
+        line = c.s_ego + c.yield_distance - lim.stop_line_margin
         if v * v <= 2.0 * lim.emergency_decel * max(line - s, 1e-3):
             stop_at = min(stop_at, line)
     # leaders (ahead, and on the lane changed to, so the change merges behind them):
     # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
     followed = np.empty((2, 2))
     n = 0
-    for gap, speed in ((leader_gap, leader_speed), (side_gap, side_speed)):
+    for gap, speed in ((c.leader_gap, c.leader_speed), (c.side_gap, c.side_speed)):
         if gap < np.inf:
-            followed[n, 0] = s_ego + gap - lim.min_gap - lim.time_headway * speed
+            followed[n, 0] = c.s_ego + gap - lim.min_gap - lim.time_headway * speed
             followed[n, 1] = speed
             n += 1
             if speed < 0.1:
-                stop_at = min(stop_at, s_ego + gap - lim.min_gap)
-    v_env, a_env, v_here = envelope_target(s_grid, cap, s, v, lim.horizon, stop_at,
+                stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
+    v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            followed[:n], 0.8 * lim.speed.max_decel,
                                            preview_time(lim.speed))
     # emergency: the reference is already faster than the envelope allows here
     decel = lim.emergency_decel if v > v_here + 0.5 else lim.speed.max_decel
+    target = plan.target
     target[0], target[1], target[2], target[3] = v_env, a_env, stop_at, decel
     return stops_for_light
 
@@ -141,6 +171,10 @@ def reference_car_step(car, target, s_grid, table, slip, limits, dt):
     return now
 
 
+_NO_CONDITIONS = Conditions(0.0, 0.0, np.inf, 0.0, np.inf, 0.0, np.inf, False, False, False,
+                            np.inf)
+
+
 class LocalPlanner:
     """Owns the virtual reference car ``car`` = (s, v, a) along ``path``, and the
     ``target`` it follows until the next update (see ``reference_car_step``)."""
@@ -153,11 +187,10 @@ class LocalPlanner:
         self.dt = dt
         self.car = np.array([s0, 0.0, 0.0])
         self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel])
-        self._cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
+        cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
         self._stop_for_light = ""  # light we decided to stop for
-        self._fixed = (self.car, self.target, path.path.s, self._cap, limits, self.end)
-        self._plan = bind(plan_target, *self._fixed, 0.0, 0.0, np.inf, 0.0, np.inf, 0.0,
-                          np.inf, False, False, False, np.inf)
+        plan = PlanState(self.car, self.target, path.path.s, cap, limits, self.end)
+        self._plan = bind(plan_target, plan, per_call=(_NO_CONDITIONS,))
 
     @property
     def end(self) -> float:
@@ -166,11 +199,11 @@ class LocalPlanner:
     def update(self, s_ego: float, v_ego: float, traffic: Traffic) -> None:
         """Replan the envelope for the next kinematic period (``plan_target``)."""
         state = traffic.light_state
-        stops = self._plan(
-            *self._fixed, s_ego, v_ego, traffic.leader_gap, traffic.leader_speed,
+        stops = self._plan(Conditions(
+            float(s_ego), float(v_ego), traffic.leader_gap, traffic.leader_speed,
             traffic.side_gap, traffic.side_speed, traffic.light_distance, state in ("r", "R"),
             state in ("y", "Y"), traffic.light_id == self._stop_for_light,
-            traffic.yield_distance)
+            traffic.yield_distance))
         self._stop_for_light = traffic.light_id if stops else ""
 
     def step(self) -> ReferencePoint:

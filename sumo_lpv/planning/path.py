@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +41,7 @@ def turn(angle: float, radius: float, transition: float) -> list[CurvatureSegmen
     ]
 
 
-class Path:
+class ArcPath:
     """Samples s (arc length), x, y, heading and curvature along a curve; ``at(s)`` interpolates."""
 
     def __init__(self, s, x, y, heading, curvature) -> None:
@@ -54,7 +55,7 @@ class Path:
         self.curvature_rate = np.gradient(self.curvature, self.s)  # dkappa/ds, 1/m^2
         self.table = np.column_stack((self.x, self.y, self.heading, self.curvature,
                                       self.curvature_rate))
-        self._project = None  # bound on first use (``sumo_lpv.jit``)
+        self._project: Callable[..., float] | None = None  # bound on first use (``jit``)
 
     @property
     def length(self) -> float:
@@ -68,7 +69,7 @@ class Path:
         y0: float = 0.0,
         heading0: float = 0.0,
         ds: float = 0.05,
-    ) -> Path:
+    ) -> ArcPath:
         """Integrate the curvature profile (exact heading, midpoint positions)."""
         s_parts, k_parts, offset = [np.zeros(1)], [np.array([segments[0].start])], 0.0
         for seg in segments:
@@ -94,8 +95,9 @@ class Path:
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
         """Arc length of the point of the path nearest to (x, y), searched near ``s_hint``."""
         if self._project is None:
-            self._project = bind(project_point, self.s, self.x, self.y, 0.0, 0.0, 0.0, 0.0)
-        return self._project(self.s, self.x, self.y, x, y, s_hint, window)
+            self._project = bind(project_point, self.s, self.x, self.y,
+                                 per_call=(0.0, 0.0, 0.0, 0.0))
+        return self._project(x, y, s_hint, window)
 
 
 @njit(cache=True)

@@ -6,7 +6,7 @@ from typing import NamedTuple
 
 from numba import njit
 
-from sumo_lpv.planning.path import Path, path_point
+from sumo_lpv.planning.path import ArcPath, path_point
 from sumo_lpv.planning.slip import NO_SLIP, SteadySlip, steady_slip, steady_slip_rate
 
 
@@ -24,13 +24,13 @@ class ReferencePoint(NamedTuple):
 
 @njit(cache=True)
 def reference_point(grid, table, s, v, a, slip):
-    """``reference_at`` on a path's arrays (``Path.s``, ``Path.table``)."""
+    """``reference_at`` on a path's arrays (``ArcPath.s``, ``ArcPath.table``)."""
     x, y, heading, kappa, dkappa = path_point(grid, table, s)
     return ReferencePoint(x, y, heading - steady_slip(slip, v, kappa), v,
                           v * kappa - steady_slip_rate(slip, v, a, kappa, dkappa), a, kappa)
 
 
-def reference_at(path: Path, s: float, v: float, a: float,
+def reference_at(path: ArcPath, s: float, v: float, a: float,
                  slip: SteadySlip | None) -> ReferencePoint:
     """The reference at arc length ``s`` with speed ``v``, acceleration ``a``.
 

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.path import ArcPath
 
 
 class StopLine(NamedTuple):
@@ -27,8 +27,8 @@ class StopLine(NamedTuple):
 
 
 class ReferencePath:
-    """Path plus, per sample, the speed limit [m/s] and a label (edge ID, lane index), and
-    the stop lines of the signals it passes.
+    """An ``ArcPath`` plus, per sample, the speed limit [m/s] and a label (edge ID, lane
+    index), and the stop lines of the signals it passes.
 
     Where the smoothed line still bends more sharply than ``max_curvature`` [1/m] (the
     car's steering limit), it is smoothed more there, repeatedly, until it does not.
@@ -67,7 +67,7 @@ class ReferencePath:
             xs, ys, heading, curvature = _smooth(x, y, s, smoothing / ds, ramp)
         # arc length of the smoothed line itself
         s_smooth = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
-        self.path = Path(s_smooth, xs, ys, heading, curvature)
+        self.path = ArcPath(s_smooth, xs, ys, heading, curvature)
         self.length = self.path.length  # m
         self._s = s_smooth.tolist()  # for the per-step label lookups
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)

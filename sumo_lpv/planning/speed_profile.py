@@ -8,7 +8,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.path import ArcPath
 
 
 class SpeedLimits(NamedTuple):
@@ -22,7 +22,7 @@ class SpeedLimits(NamedTuple):
     speed_gain: float = 1.5  # 1/s, how fast the profile closes on the envelope
 
 
-def speed_limit(path: Path, limits: SpeedLimits) -> np.ndarray:
+def speed_limit(path: ArcPath, limits: SpeedLimits) -> np.ndarray:
     """Speed limit and curvature limit sqrt(a_lat / |kappa|) at each path sample, m/s."""
     kappa = np.maximum(np.abs(path.curvature), 1e-9)
     return np.minimum(limits.max_speed, np.sqrt(limits.max_lateral_accel / kappa))

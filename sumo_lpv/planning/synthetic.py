@@ -4,20 +4,20 @@ from __future__ import annotations
 
 import math
 
-from sumo_lpv.planning.path import CurvatureSegment, Path, turn
+from sumo_lpv.planning.path import ArcPath, CurvatureSegment, turn
 
 
-def straight(length: float = 200.0) -> Path:
-    return Path.from_segments([CurvatureSegment(length)])
+def straight(length: float = 200.0) -> ArcPath:
+    return ArcPath.from_segments([CurvatureSegment(length)])
 
 
 def constant_curvature(radius: float = 30.0, angle: float = 2 * math.pi,
-                       lead_in: float = 30.0) -> Path:
+                       lead_in: float = 30.0) -> ArcPath:
     """A straight lead-in, then an arc of ``radius`` m (entered through a 10 m clothoid)."""
-    return Path.from_segments([CurvatureSegment(lead_in), *turn(angle, radius, 10.0)])
+    return ArcPath.from_segments([CurvatureSegment(lead_in), *turn(angle, radius, 10.0)])
 
 
-def paper_circuit() -> Path:
+def paper_circuit() -> ArcPath:
     """A closed city circuit like the paper's Fig. 6 (565 m, closes to 1 cm).
 
     A long start straight (acceleration stage), four left corners of radius 25, 12, 40 and
@@ -26,7 +26,7 @@ def paper_circuit() -> Path:
     """
     q = math.pi / 2
     s_bend = math.radians(25.0)
-    return Path.from_segments([
+    return ArcPath.from_segments([
         CurvatureSegment(90.0),
         *turn(q, 25.0, 8.0),
         CurvatureSegment(85.01),

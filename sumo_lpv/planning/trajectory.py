@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sumo_lpv.planning.path import Path
+from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.planning.reference import ReferencePoint, reference_at
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import (
@@ -22,7 +22,7 @@ from sumo_lpv.planning.speed_profile import (
 class Trajectory:
     """s(t), v(t), a(t) sampled every ``dt`` s along ``path``; references are CoG poses."""
 
-    def __init__(self, path: Path, t: np.ndarray, s: np.ndarray, v: np.ndarray,
+    def __init__(self, path: ArcPath, t: np.ndarray, s: np.ndarray, v: np.ndarray,
                  a: np.ndarray, slip: SteadySlip | None = None) -> None:
         self.path = path
         self.slip = slip
@@ -37,7 +37,7 @@ class Trajectory:
         return float(self.t[-1])
 
     @classmethod
-    def plan(cls, path: Path, limits: SpeedLimits, slip: SteadySlip | None = None,
+    def plan(cls, path: ArcPath, limits: SpeedLimits, slip: SteadySlip | None = None,
              dt: float = 0.01, dwell_s: float = 3.0, iterations: int = 10) -> Trajectory:
         """Start and end at rest; ``dwell_s`` seconds standing still at the end.
 

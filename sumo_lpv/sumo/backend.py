@@ -8,7 +8,8 @@ positions and navigation degrees happens here, in ``ApiBackend``.
 from __future__ import annotations
 
 import importlib
-from typing import NamedTuple, Protocol
+from types import ModuleType
+from typing import Any, NamedTuple, Protocol
 
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.conventions import (
@@ -25,7 +26,8 @@ NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
-YIELD_WINDOW = 4.0  # s: a priority foe arriving within this is waited for
+YIELD_WINDOW = 4.0  # s: a priority foe arriving within this is waited for ...
+CONFLICT_WINDOW = 8.0  # s: ... at a conflict the ego reaches within this
 
 
 class Surroundings(NamedTuple):
@@ -44,38 +46,72 @@ class Surroundings(NamedTuple):
 
 
 class SumoBackend(Protocol):
-    def start(self, args: list[str]) -> None: ...
-    def close(self) -> None: ...
-    def step(self) -> None: ...
-    def time(self) -> float: ...
-    def add_vehicle(self, vehicle_id: str, edges: list[str], depart: float,
-                    type_id: str) -> None: ...
-    def add_vehicle_type(self, type_id: str, length: float, width: float,
-                         min_gap: float) -> None: ...
-    def has_vehicle(self, vehicle_id: str) -> bool: ...
-    def take_control(self, vehicle_id: str) -> None: ...
-    def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
-              edge: str, lane_index: int) -> None: ...
-    def pose(self, vehicle_id: str) -> tuple[float, float, float, float]: ...
-    def surroundings(self, vehicle_id: str, look_ahead: float,
-                     change_side: int = 0) -> Surroundings: ...
-    def collisions(self) -> list[tuple[str, str, str, str]]: ...
-    def _min_gap(self, vehicle_id: str) -> float:
-        """The vehicle's minimum gap [m], as its type had it when first asked."""
-        gap = self._min_gaps.get(vehicle_id)
-        if gap is None:
-            gap = self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
-        return gap
+    """What a run and an ego use of a running SUMO (sumo-lpv's frame and units)."""
 
-    def link_state(self, tls_id: str, link_index: int) -> str: ...
-    def teleported(self) -> list[str]: ...
-    def vehicle_count(self) -> int: ...
+    def start(self, args: list[str]) -> None:
+        """Start SUMO with these command-line options."""
+
+    def close(self) -> None: ...
+
+    def step(self) -> None:
+        """One SUMO step."""
+
+    def time(self) -> float:
+        """Simulated time, s."""
+
+    def step_length(self) -> float:
+        """SUMO's step, s."""
+
+    def network_file(self) -> str:
+        """The network SUMO loaded."""
+
+    def route(self, vehicle_id: str) -> list[str]:
+        """The vehicle's route (edge IDs)."""
+
+    def add_vehicle_type(self, type_id: str, length: float, width: float,
+                         min_gap: float) -> None:
+        """A passenger-car type of this size (m)."""
+
+    def add_vehicle(self, vehicle_id: str, edges: list[str], depart: float,
+                    type_id: str) -> None:
+        """Insert a vehicle on ``edges`` at ``depart`` s, standing."""
+
+    def has_vehicle(self, vehicle_id: str) -> bool:
+        """In the network now (inserted, and neither arrived nor removed)."""
+
+    def take_control(self, vehicle_id: str) -> None:
+        """SUMO stops driving the vehicle: speed and lane are set from outside."""
+
+    def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
+              edge: str, lane_index: int) -> None:
+        """Put the vehicle's CoG at (x, y) [m] with ``yaw`` [rad] and ``speed`` [m/s]
+        (``edge``, ``lane_index``: where the path has it)."""
+
+    def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
+        """(x [m], y [m], yaw [rad], speed [m/s]) of the vehicle's CoG."""
+
+    def surroundings(self, vehicle_id: str, look_ahead: float,
+                     change_side: int = 0) -> Surroundings:
+        """What the vehicle's planner needs within ``look_ahead`` m."""
+
+    def link_state(self, tls_id: str, link_index: int) -> str:
+        """The current signal of one link of a traffic light (r, y, g, G, ...)."""
+
+    def collisions(self) -> list[tuple[str, str, str, str]]:
+        """(collider, victim, kind, lane) of this step's collisions."""
+
+    def teleported(self) -> list[str]:
+        """Vehicles that started a teleport in this step."""
+
+    def vehicle_count(self) -> int:
+        """Vehicles in the network now."""
 
 
 class ApiBackend:
     """libsumo or traci: both expose the same TraCI functions."""
 
-    def __init__(self, module="libsumo", gui: bool = False, cog_to_front: float = 0.0) -> None:
+    def __init__(self, module: str | ModuleType = "libsumo", gui: bool = False,
+                 cog_to_front: float = 0.0) -> None:
         """``module`` is "libsumo", "traci", or an already imported (and started) one."""
         if isinstance(module, str):
             if module not in ("libsumo", "traci"):
@@ -83,7 +119,7 @@ class ApiBackend:
             if gui and module != "traci":
                 raise ValueError("sumo-gui needs the traci backend")
             module = importlib.import_module(module)
-        self.api = module
+        self.api: Any = module  # libsumo or traci: the same functions, untyped
         self.gui = gui
         self.offset = cog_to_front
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
@@ -105,7 +141,7 @@ class ApiBackend:
         return float(self.api.simulation.getDeltaT())
 
     def network_file(self) -> str:
-        return self.api.simulation.getOption("net-file")
+        return str(self.api.simulation.getOption("net-file"))
 
     def route(self, vehicle_id: str) -> list[str]:
         return list(self.api.vehicle.getRoute(vehicle_id))
@@ -171,7 +207,7 @@ class ApiBackend:
             for foe, ego_dist, foe_dist, _, _, _, _, ego_response, _ in foes:
                 if (ego_response and 0.0 < ego_dist < yield_distance
                         and foe_dist / max(float(v.getSpeed(foe)), 0.5) < YIELD_WINDOW
-                        and ego_dist / speed < YIELD_WINDOW + 4.0):
+                        and ego_dist / speed < CONFLICT_WINDOW):
                     yield_distance = float(ego_dist)
         edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")  # lane IDs are edge_index
         return Surroundings(

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -137,7 +138,8 @@ def choose_lanes(net, edges: list[str]) -> list[tuple[int, int]]:
     return chosen
 
 
-def _resample(shape: list[tuple[float, float]], spacing: float) -> np.ndarray:
+def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
+              spacing: float) -> np.ndarray:
     pts = np.asarray(shape, dtype=float)
     seg = np.hypot(*np.diff(pts, axis=0).T)
     s = np.concatenate(([0.0], np.cumsum(seg)))
@@ -166,7 +168,12 @@ def route_centerline(net, edges: list[str], spacing: float = 0.5) -> Centerline:
     """The centre-line of ``edges`` through lanes and internal lanes (see module doc)."""
     check_route(net, edges)
     lanes = choose_lanes(net, edges)
-    points, speeds, edge_ids, lane_ids, signals, lights = [], [], [], [], [], []
+    points: list[np.ndarray] = []
+    speeds: list[np.ndarray] = []
+    edge_ids: list[str] = []
+    lane_ids: list[int] = []
+    signals: list[int] = []
+    lights: list[tuple[str, int]] = []
 
     def add(pts: np.ndarray, lane, signal: int = -1) -> None:
         if points and np.hypot(*(pts[0] - points[-1][-1])) < 1e-6:

@@ -41,11 +41,6 @@ class VehicleState(NamedTuple):
     slip: float = 0.0
     yaw_rate: float = 0.0
 
-    @property
-    def course(self) -> float:
-        """Direction of the CoG velocity, yaw + slip, in rad."""
-        return self.yaw + self.slip
-
 
 class PlantConstants(NamedTuple):
     """What the compiled model needs of ``VehicleParams`` (SI units), as plain floats."""

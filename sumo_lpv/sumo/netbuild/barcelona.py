@@ -124,7 +124,7 @@ def build(folder: Path) -> Path:
         programs = ET.parse(first).getroot().findall("tlLogic")
     root = ET.Element("tlLogics")
     for program in programs:
-        program.set("offset", str(offset(program.get("id"))))
+        program.set("offset", str(offset(program.get("id", ""))))
         program.tail = "\n"
         root.append(program)
     root.text = "\n"
