@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -29,8 +30,8 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    if config.getoption("--design") == "fresh" and not hasattr(config, "workerinput"):
-        path = Path(config.cache.mkdir("fresh-design")) / "design.json"
+    if config.getoption("--design") == "fresh":
+        path = Path(tempfile.mkdtemp(prefix="sumo-lpv-design-")) / "design.json"
         synthesize_design(DesignSettings()).save(path)
         os.environ[DESIGN_ENV] = str(path)
 
