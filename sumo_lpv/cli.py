@@ -1,7 +1,9 @@
 """Command line: ``sumo-lpv run``, ``batch``, ``report``, ``plot``, ``synthesize``,
 ``circuit``, ``networks build``.
 
-Errors in the user's input end the program with one line on stderr and exit code 2.
+Every expected failure (bad input, SUMO refusing to start or failing, an output that cannot
+be written, a scheduler that does not answer) ends the program with one line on stderr and
+exit code 2; SIGINT, SIGTERM and SIGHUP with one line and 128 + the signal number.
 """
 
 from __future__ import annotations
@@ -11,12 +13,12 @@ import dataclasses
 import json
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
-
-class UsageError(Exception):
-    """Bad input from the user: reported as one line, exit code 2."""
+from sumo_lpv.errors import SumoLpvError, UsageError, one_line
+from sumo_lpv.interrupts import exit_code, interrupt_on_termination
 
 
 def _format_gain(K: np.ndarray) -> str:
@@ -125,17 +127,33 @@ def cmd_circuit(args: argparse.Namespace) -> int:
     return 0
 
 
+def _ego_overrides(args: argparse.Namespace) -> dict:
+    """The ego's route from the options; it replaces the file's whole route choice (route,
+    from, to and via), never mixes with it."""
+    if args.ego_route is not None:
+        if args.ego_from is not None or args.ego_to is not None:
+            raise UsageError("option '--ego-route' excludes '--ego-from' / '--ego-to'")
+        edges = args.ego_route.replace(",", " ").split()
+        if not edges:
+            raise UsageError(f"option '--ego-route' must name edges (comma or space "
+                             f"separated), got {args.ego_route!r}")
+        return {"route": edges, "from": "", "to": "", "via": []}
+    if args.ego_from is None and args.ego_to is None:
+        return {}
+    for option, value in (("--ego-from", args.ego_from), ("--ego-to", args.ego_to)):
+        if not (value or "").strip():
+            raise UsageError(f"option '{option}' must name an edge (the two go together), "
+                             f"got {value!r}")
+    return {"route": [], "from": args.ego_from.strip(), "to": args.ego_to.strip(), "via": []}
+
+
 def _run_overrides(args: argparse.Namespace) -> dict:
     overrides: dict = {}
     for key in ("seed", "duration", "density", "controller"):
         value = getattr(args, key, None)
         if value is not None:
             overrides[key] = value
-    ego: dict = {}
-    if args.ego_route:
-        ego["route"] = args.ego_route.replace(",", " ").split()
-    if args.ego_from or args.ego_to:
-        ego["from"], ego["to"] = args.ego_from or "", args.ego_to or ""
+    ego = _ego_overrides(args)
     if ego:
         overrides["ego"] = ego
     sumo: dict = {}
@@ -154,32 +172,43 @@ def _run_overrides(args: argparse.Namespace) -> dict:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from sumo_lpv.config import ConfigError, load_scenario
+    from sumo_lpv.config import load_scenario
+    from sumo_lpv.errors import RouteError
     from sumo_lpv.run import execute
-    from sumo_lpv.sumo.network import NetworkError, RouteError
-    from sumo_lpv.sumo.sumocfg import SumocfgError
+    from sumo_lpv.run_folder import check_folder
 
-    try:
-        scenario = load_scenario(Path(args.target), _run_overrides(args))
-    except (ConfigError, SumocfgError) as exc:
-        raise UsageError(str(exc)) from None
+    scenario = load_scenario(Path(args.target), _run_overrides(args))
     out = Path(args.out) if args.out else Path("runs") / scenario.run_name
+    check_folder(out, args.overwrite)
     progress = None if args.quiet else _ProgressBar(scenario.duration)
     try:
-        result = execute(scenario, out, progress=progress)
+        result = execute(scenario, out, progress=progress, overwrite=args.overwrite)
     except RouteError as exc:
         raise UsageError(f"{args.target}: key 'ego': {exc}") from None
-    except NetworkError as exc:
-        raise UsageError(str(exc)) from None
+    except KeyboardInterrupt as exc:
+        raise _RunInterrupted(exc, out) from None
     finally:
         if progress is not None:
             progress.close()
     s = result.summary
     print(f"{s['status']}: {s['distance_m']:.0f} m of {s['route_length_m']:.0f} m in "
           f"{s['sim_time_s']:.0f} s simulated ({s['wall_time_s']:.1f} s wall), RMSE speed "
-          f"{s['rmse_speed_mps']:.3f} m/s, lateral {s['rmse_lat_m']:.3f} m, collisions "
-          f"{s['collisions']}, red-light violations {s['red_light_violations']} -> {out}")
+          f"{_number(s['rmse_speed_mps'])} m/s, lateral {_number(s['rmse_lat_m'])} m, "
+          f"collisions {s['collisions']}, red-light violations {s['red_light_violations']} "
+          f"-> {out}")
     return 0
+
+
+def _number(value: float | None) -> str:
+    return "-" if value is None else f"{value:.3f}"
+
+
+class _RunInterrupted(KeyboardInterrupt):
+    """A run ended by a signal: where its rows and summary are."""
+
+    def __init__(self, cause: KeyboardInterrupt, out: Path) -> None:
+        super().__init__(f"the rows so far and summary.json (status interrupted) are in {out}")
+        self.code = exit_code(cause)
 
 
 class _ProgressBar:
@@ -205,15 +234,13 @@ class _ProgressBar:
 def cmd_batch(args: argparse.Namespace) -> int:
     from sumo_lpv.batch.runner import run_study
     from sumo_lpv.batch.study import load_study
-    from sumo_lpv.config import ConfigError
 
-    try:
-        study = load_study(Path(args.study))
-    except ConfigError as exc:
-        raise UsageError(str(exc)) from None
     if args.workers is not None and args.workers < 1:
-        raise UsageError(f"{args.study}: option '--workers' must be >= 1, got {args.workers}")
+        raise UsageError(f"option '--workers' must be >= 1, got {args.workers}")
+    study = load_study(Path(args.study))
     out = Path(args.out) if args.out else Path("runs") / study.name
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"option '--out': {out} is a file, expected a study folder")
     rows = run_study(study, out, args.workers, args.scheduler or "", progress=not args.quiet)
     failed = sum(row["status"] != "ok" for row in rows)
     print(f"{len(rows)} runs, {failed} failed -> {out / 'results.csv'}")
@@ -253,16 +280,27 @@ def cmd_networks_build(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors as one line (the usage is in --help)."""
+
+    def error(self, message: str) -> NoReturn:
+        command = self.prog.removeprefix("sumo-lpv").strip()
+        raise UsageError(f"{command + ': ' if command else ''}{message} "
+                         f"(see {self.prog} --help)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sumo-lpv", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="sumo-lpv", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="drive the LPV ego through a SUMO network with traffic")
     run.add_argument("target", help="network folder, scenario .toml, .net.xml or .sumocfg")
     run.add_argument("--seed", type=int)
     run.add_argument("--duration", type=float, help="simulated seconds")
     run.add_argument("--density", type=float, help="vehicles per hour per km of lane")
     run.add_argument("--controller", help="controller name (default lpv)")
-    run.add_argument("--out", help="run directory (default runs/<name>-seed<N>)")
+    run.add_argument("--out", help="run directory (default runs/<name>-<controller>-seed<N>)")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace the run already in the run directory")
     run.add_argument("--ego-route", help="the ego's edges, comma or space separated")
     run.add_argument("--ego-from", help="the ego's first edge")
     run.add_argument("--ego-to", help="the ego's last edge")
@@ -286,7 +324,8 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("run_dir")
     plot.set_defaults(func=cmd_plot)
     networks = sub.add_parser("networks", help="shipped networks")
-    net_sub = networks.add_subparsers(dest="networks_command", required=True)
+    net_sub = networks.add_subparsers(dest="networks_command", required=True,
+                                      parser_class=_Parser)
     net_build = net_sub.add_parser("build", help="rebuild a shipped network from its script")
     net_build.add_argument("name")
     net_build.add_argument("--folder", help="output folder (default networks/NAME)")
@@ -305,15 +344,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    interrupt_on_termination()
     try:
+        args = build_parser().parse_args(argv)
         return args.func(args)
-    except UsageError as exc:
-        print(f"sumo-lpv: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
+    except SumoLpvError as exc:
+        return _fail(one_line(exc))
+    except OSError as exc:  # an output that cannot be written, a file that cannot be read
+        where = f"{exc.filename}: " if exc.filename else ""
+        return _fail(f"{where}{exc.strerror or one_line(exc)}")
+    except _RunInterrupted as exc:
+        print(f"sumo-lpv: interrupted; {exc}", file=sys.stderr)
+        return exc.code
+    except KeyboardInterrupt as exc:
         print("sumo-lpv: interrupted", file=sys.stderr)
-        return 130
+        return exit_code(exc)
+
+
+def _fail(message: str) -> int:
+    print(f"sumo-lpv: {message}", file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":

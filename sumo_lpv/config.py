@@ -9,6 +9,7 @@ m/s); ``density`` is vehicles inserted per hour per km of lane (randomTrips'
 from __future__ import annotations
 
 import dataclasses
+import math
 import tomllib
 import types
 import typing
@@ -17,12 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from sumo_lpv.control.registry import NAMES as CONTROLLERS
+from sumo_lpv.errors import ConfigError
 
 LOG_RATES = ("outer", "inner")
-
-
-class ConfigError(ValueError):
-    """A scenario file or option that cannot be used; the message is one line."""
+MAX_DENSITY = 1000.0  # vehicles / h / km of lane: a lane carries ~2000 vehicles / h
+MAX_SEED = 2**31 - 1  # SUMO's --seed is a signed 32-bit integer
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,8 @@ class Scenario:
 
     @property
     def run_name(self) -> str:
-        return f"{self.name or self.network.stem.removesuffix('.net')}-seed{self.seed}"
+        name = self.name or self.network.stem.removesuffix(".net")
+        return f"{name}-{self.controller}-seed{self.seed}"
 
 
 _TABLES = {"ego": EgoConfig, "planner": PlannerConfig, "sumo": SumoConfig,
@@ -113,6 +114,8 @@ def _check(source: str, key: str, value: Any, annotation: Any) -> Any:
     if annotation is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"{source}: key '{key}' must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{source}: key '{key}' must be a finite number, got {value!r}")
         return float(value)
     if annotation is str:
         if not isinstance(value, str):
@@ -153,12 +156,18 @@ def _validate(s: Scenario, source: str) -> None:
         if not ok:
             raise ConfigError(f"{source}: key '{key}' must be {expected}, got {value!r}")
 
-    need(s.seed >= 0, "seed", ">= 0", s.seed)
+    need(0 <= s.seed <= MAX_SEED, "seed", f"in 0 ... {MAX_SEED} (SUMO's range)", s.seed)
     need(s.duration > 0, "duration", "> 0 (seconds)", s.duration)
-    need(s.density >= 0, "density", ">= 0 (vehicles per hour per km of lane)", s.density)
+    need(0 <= s.density <= MAX_DENSITY, "density",
+         f">= 0 and <= {MAX_DENSITY:.0f} (vehicles per hour per km of lane)", s.density)
     need(s.controller in CONTROLLERS, "controller", f"one of {', '.join(CONTROLLERS)}",
          s.controller)
-    need(s.ego.depart >= 0, "ego.depart", ">= 0", s.ego.depart)
+    need(0 <= s.ego.depart < s.duration, "ego.depart",
+         f">= 0 and before the end of the run (duration {s.duration:g} s)", s.ego.depart)
+    need(s.ego.min_route_length >= 0, "ego.min_route_length", ">= 0 (m)",
+         s.ego.min_route_length)
+    need(bool(s.ego.vehicle_id.strip()), "ego.vehicle_id", "a SUMO vehicle ID, not empty",
+         s.ego.vehicle_id)
     need(not (s.ego.route and (s.ego.origin or s.ego.destination or s.ego.via)), "ego.route",
          "given alone, without ego.from / ego.to / ego.via", list(s.ego.route))
     need(not s.ego.via or bool(s.ego.origin), "ego.via", "given with ego.from and ego.to",
@@ -180,6 +189,8 @@ def _validate(s: Scenario, source: str) -> None:
     need(s.network.is_file(), "network", "an existing .net.xml file", str(s.network))
     for route in s.routes:
         need(route.is_file(), "routes", "existing route files", str(route))
+    need(s.sumocfg is None or s.sumocfg.is_file(), "sumocfg", "an existing .sumocfg file",
+         str(s.sumocfg))
 
 
 def scenario_from_dict(data: dict, source: str, base: Path) -> Scenario:
@@ -240,6 +251,8 @@ def read_toml(path: Path) -> dict:
         raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: malformed TOML ({exc})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a TOML text file (not UTF-8)") from None
 
 
 def merge(base: dict, overrides: dict) -> dict:

@@ -12,10 +12,28 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
 
+from sumo_lpv.errors import DataFileError
 
-def _network_lines(net_file: Path):
+PLOTTED_COLUMNS = ("time_s", "x_m", "y_m", "x_ref_m", "y_ref_m", "speed_mps", "speed_ref_mps",
+                   "yaw_rate_radps", "yaw_rate_ref_radps", "err_long_m", "err_lat_m",
+                   "force_n", "steer_rad")
+
+
+def _network_of(run_dir: Path) -> Path | None:
+    """The run's network file per its config.toml, or None (then the map has no streets)."""
+    try:
+        with open(run_dir / "config.toml", "rb") as f:
+            net_file = Path(tomllib.load(f)["network"])
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError, KeyError, TypeError):
+        return None
+    return net_file if net_file.is_file() else None
+
+
+def _network_lines(net_file: Path | None):
     from sumo_lpv.sumo.network import read_net
 
+    if net_file is None:
+        return
     net = read_net(net_file)
     for edge in net.getEdges(withInternal=False):
         for lane in edge.getLanes():
@@ -23,10 +41,26 @@ def _network_lines(net_file: Path):
             yield xs, ys
 
 
+def read_trajectory(path: Path) -> pd.DataFrame:
+    """A run's trajectory.csv with at least one row; DataFileError naming the file."""
+    try:
+        data = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        raise DataFileError(f"{path}: empty file (expected a run's trajectory.csv)") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise DataFileError(f"{path}: not a CSV file ({type(exc).__name__})") from None
+    missing = [c for c in PLOTTED_COLUMNS if c not in data.columns]
+    if missing:
+        raise DataFileError(f"{path}: not a sumo-lpv trajectory.csv (no column '{missing[0]}')")
+    if data.empty:
+        raise DataFileError(f"{path}: holds no rows (the run ended before its first step)")
+    return data
+
+
 def plot_run(run_dir: Path) -> list[Path]:
     """Write plots/*.png for the run in ``run_dir``; return their paths."""
     run_dir = Path(run_dir)
-    data = pd.read_csv(run_dir / "trajectory.csv")
+    data = read_trajectory(run_dir / "trajectory.csv")
     out = run_dir / "plots"
     out.mkdir(exist_ok=True)
     written = []
@@ -39,14 +73,9 @@ def plot_run(run_dir: Path) -> list[Path]:
         plt.close(fig)
         written.append(path)
 
-    config_file = run_dir / "config.toml"
     fig, ax = plt.subplots(figsize=(7, 7))
-    if config_file.exists():
-        with open(config_file, "rb") as f:
-            net_file = Path(tomllib.load(f)["network"])
-        if net_file.exists():
-            for xs, ys in _network_lines(net_file):
-                ax.plot(xs, ys, color="0.8", lw=0.5)
+    for xs, ys in _network_lines(_network_of(run_dir)):
+        ax.plot(xs, ys, color="0.8", lw=0.5)
     ax.plot(data["x_ref_m"], data["y_ref_m"], "b--", lw=1.0, label="reference")
     ax.plot(data["x_m"], data["y_m"], "r-", lw=1.0, label="driven")
     ax.set(xlabel="x [m]", ylabel="y [m]", title="Route and driven path", aspect="equal")

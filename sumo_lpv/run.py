@@ -3,7 +3,7 @@
 Per SUMO step (0.1 s) the ``EgoDriver`` reads the ego's surroundings, plans, runs 10 inner
 steps of controller + plant and places the ego in SUMO (moveToXY with its pose, and its
 speed), so the other vehicles react to it. Outputs are written as the run goes, so a crash
-or Ctrl-C keeps what was computed.
+or Ctrl-C keeps what was computed, and summary.json always says how the run ended.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import gc
 import itertools
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -23,10 +24,13 @@ from sumo_lpv.config import Scenario, scenario_to_dict
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.registry import make_controller
 from sumo_lpv.ego import Ego, EgoDriver, SumoDrivenEgo, reference_path
+from sumo_lpv.errors import SimulationError, one_line
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.run_folder import claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
+from sumo_lpv.sumo.file_list import file_list
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
@@ -46,6 +50,7 @@ class _Books:
     """What the loop counts and keeps as it goes (for summary.json)."""
 
     status: str = "running"
+    error: str | None = None  # what ended a failed run
     sim_time: float = 0.0  # s, SUMO's clock
     start_time: float = 0.0  # s, when the ego was in the network
     distance: float = 0.0  # m driven by the ego
@@ -96,57 +101,78 @@ def resolve_route(scenario: Scenario, net) -> list[str]:
     return random_route(net, rng, ego.min_route_length)
 
 
-def sumo_args(scenario: Scenario, routes: list[Path]) -> list[str]:
+def sumo_args(scenario: Scenario, routes: list[Path], links: Path | None = None) -> list[str]:
+    """SUMO's options for ``scenario``; route paths holding a comma are linked in ``links``."""
     args = ["-n", str(scenario.network), "--step-length", str(scenario.sumo.step_length),
             "--seed", str(scenario.seed), "--time-to-teleport", "-1",
             "--collision.action", scenario.sumo.collision_action,
             "--collision.check-junctions", "true", "--collision.mingap-factor", "0",
             "--no-step-log", "true", "--no-warnings", "true", "--begin", "0"]
     if routes:
-        args += ["-r", ",".join(str(r) for r in routes)]
+        args += ["-r", file_list(routes, links)]
     return args + list(scenario.sumo.extra_args)
 
 
 def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = None,
-            progress: Callable[[float, float], None] | None = None) -> RunResult:
-    """Run ``scenario``; write trajectory.csv, summary.json, config.toml (and plots/)."""
-    session = _set_up(scenario, out_dir, backend)
+            progress: Callable[[float, float], None] | None = None,
+            overwrite: bool = False) -> RunResult:
+    """Run ``scenario``; write trajectory.csv, summary.json, config.toml (and plots/).
+
+    ``out_dir`` is claimed first (run_folder: a folder holding a run is refused unless
+    ``overwrite``). However the run ends, summary.json says how: a finished status,
+    ``interrupted`` (KeyboardInterrupt, raised again) or ``failed`` with the error (raised
+    again; SUMO's own errors as SimulationError).
+    """
+    claim_folder(out_dir, overwrite)
     books = _Books()
     wall_start = time.perf_counter()
-    writer = TrajectoryWriter(out_dir / "trajectory.csv")
-    session.backend.start(session.sumo_args)
-    # the network graph and the path live through the loop: keep the cyclic garbage
-    # collector from walking them again and again while it runs
-    gc.freeze()
+    session: _Session | None = None
     try:
-        _drive(session, books, writer, progress)
+        with tempfile.TemporaryDirectory(prefix="sumo-lpv-links-") as links:
+            session = _set_up(scenario, out_dir, backend, Path(links))
+            _simulate(session, books, progress)
     except KeyboardInterrupt:
         books.status = "interrupted"
         raise
-    except Exception:
-        books.status = "failed"
+    except Exception as exc:
+        books.status, books.error = "failed", one_line(exc, 500)
+        if session is not None and isinstance(exc, session.backend.errors):
+            raise SimulationError(f"SUMO: {books.error}") from None
         raise
     finally:
-        gc.unfreeze()
-        writer.close()
-        with contextlib.suppress(Exception):  # closing a SUMO that already failed
-            session.backend.close()
-        summary = _summary(session, books, time.perf_counter() - wall_start)
+        summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
         write_json(out_dir / "summary.json", summary)
-    if scenario.output.plots:
+    if scenario.output.plots and books.log:
         from sumo_lpv.plots import plot_run
 
         plot_run(out_dir)
     return RunResult(summary, out_dir)
 
 
-def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None) -> _Session:
+def _simulate(session: _Session, books: _Books,
+              progress: Callable[[float, float], None] | None) -> None:
+    """Start SUMO, drive, close SUMO; trajectory.csv written as the rows come."""
+    writer = TrajectoryWriter(session.out_dir / "trajectory.csv")
+    try:
+        session.backend.start(session.sumo_args)
+        # the network graph and the path live through the loop: keep the cyclic garbage
+        # collector from walking them again and again while it runs
+        gc.freeze()
+        _drive(session, books, writer, progress)
+    finally:
+        gc.unfreeze()
+        writer.close()
+        with contextlib.suppress(Exception):  # closing a SUMO that failed or never started
+            session.backend.close()
+
+
+def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None,
+            links: Path) -> _Session:
     """Route, reference path, controller, traffic and ego; config.toml written."""
     from sumo_lpv.sumo.backend import ApiBackend
     from sumo_lpv.sumo.network import read_net
     from sumo_lpv.sumo.traffic import random_traffic
 
-    out_dir.mkdir(parents=True, exist_ok=True)
     net = read_net(scenario.network)
     route = resolve_route(scenario, net)
     resolved = scenario_to_dict(scenario)
@@ -173,7 +199,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None) -> _
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner")
     return _Session(scenario, out_dir, path, controller, backend, ego,
-                    sumo_args(scenario, routes), route, body)
+                    sumo_args(scenario, routes, links), route, body)
 
 
 def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
@@ -189,7 +215,8 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
         backend.step()
         books.sim_time = books.start_time = backend.time()
         if books.sim_time > scenario.duration:
-            raise RuntimeError(f"the ego could not be inserted within {scenario.duration} s")
+            raise SimulationError(f"the ego could not be inserted within "
+                                  f"{scenario.duration} s (its first lane stayed blocked)")
     dt = scenario.sumo.step_length
     while books.sim_time < scenario.duration:
         record = ego.step(books.sim_time, dt)
@@ -233,9 +260,11 @@ def _count_collisions(backend: SumoBackend, ego: str, counters: _Books,
     counters.seen_collisions = current
 
 
-def _summary(session: _Session, books: _Books, wall_time: float) -> dict:
-    """The content of summary.json."""
-    scenario, controller, log = session.scenario, session.controller, books.log
+def _summary(scenario: Scenario, session: _Session | None, books: _Books,
+             wall_time: float) -> dict:
+    """The content of summary.json (``session`` None: the run failed while setting up)."""
+    controller = session.controller if session is not None else None
+    log = books.log
 
     def column(name: str) -> np.ndarray:
         i = COLUMN[name]
@@ -262,10 +291,11 @@ def _summary(session: _Session, books: _Books, wall_time: float) -> dict:
         "seed": scenario.seed,
         "density": scenario.density,
         "status": books.status,
+        "error": books.error,
         "sim_time_s": books.sim_time,
         "wall_time_s": wall_time,
         "distance_m": books.distance,
-        "route_length_m": session.path.length,
+        "route_length_m": session.path.length if session is not None else None,
         "route_completed": completed,
         "time_to_complete_s": driving_time if completed else None,
         "mean_speed_mps": books.distance / driving_time if driving_time > 0 else None,

@@ -1,17 +1,25 @@
-"""Running a study: every run in its own process (libsumo holds one simulation per process),
-on a local process pool or a Dask cluster; results.csv rewritten after every run."""
+"""Running a study: every run in a process of its own (libsumo holds one simulation per
+process, and a run that dies, killed or out of memory or crashed inside SUMO, must take
+nothing else with it), at most ``workers`` at a time locally or on the workers of a Dask
+cluster; results.csv rewritten after every run."""
 
 from __future__ import annotations
 
 import csv
 import json
 import os
+import pickle
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from multiprocessing import get_context
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from sumo_lpv.batch.study import RunSpec, Study
+from sumo_lpv.errors import SchedulerError, one_line
 
 DONE_STATUSES = ("completed", "duration_reached", "ego_removed")
 SUMMARY_KEYS = (
@@ -22,10 +30,13 @@ SUMMARY_KEYS = (
     "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3",
 )
 TIMING_KEYS = ("wall_time_s",)
+CONNECT_TIMEOUT_S = 4  # a scheduler that does not answer within this is unreachable
+_running: set[subprocess.Popen] = set()  # the run processes this process started
+_running_lock = threading.Lock()
 
 
 def run_one(spec: RunSpec, base: str, run_dir: str) -> dict:
-    """Execute one run (in a worker); never raises: failures come back as a row."""
+    """Execute one run in this process; never raises: failures come back as a row."""
     from sumo_lpv.config import scenario_from_dict
     from sumo_lpv.run import execute
 
@@ -35,12 +46,68 @@ def run_one(spec: RunSpec, base: str, run_dir: str) -> dict:
         data.setdefault("output", {})
         data["output"] = {"plots": False, **data["output"]}
         scenario = scenario_from_dict(data, f"run {spec.name}", Path(base))
-        summary = execute(scenario, Path(run_dir)).summary
+        summary = execute(scenario, Path(run_dir), overwrite=True).summary
         return {"index": spec.index, "summary": summary, "error": ""}
     except Exception as exc:
-        message = f"{type(exc).__name__}: {exc}".splitlines()[0][:500]
+        message = f"{type(exc).__name__}: {one_line(exc, 500)}"
         return {"index": spec.index, "summary": {"wall_time_s": time.perf_counter() - start},
                 "error": message}
+
+
+def run_isolated(spec: RunSpec, base: str, run_dir: str) -> dict:
+    """``run_one`` in a child process (``python -m sumo_lpv.batch.child``); a child that
+    dies without an answer gives a failed row with the reason, and a summary.json saying
+    so in its run folder."""
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="sumo-lpv-run-") as tmp:
+        task, answer = Path(tmp) / "task.pkl", Path(tmp) / "outcome.pkl"
+        task.write_bytes(pickle.dumps((spec, base, run_dir)))
+        # run_dir on the command line only names the process for ps / top
+        process = subprocess.Popen(
+            [sys.executable, "-m", "sumo_lpv.batch.child", str(task), str(answer), run_dir],
+            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        with _running_lock:
+            _running.add(process)
+        try:
+            _, stderr = process.communicate()
+        finally:
+            with _running_lock:
+                _running.discard(process)
+        if answer.exists():
+            return pickle.loads(answer.read_bytes())
+    reason = _death_reason(process.returncode, stderr)
+    _record_death(spec, Path(run_dir), reason)
+    return {"index": spec.index, "summary": {"wall_time_s": time.perf_counter() - start},
+            "error": reason}
+
+
+def _death_reason(returncode: int, stderr: str) -> str:
+    if returncode < 0:
+        name = signal.Signals(-returncode).name
+        cause = {"SIGKILL": " (killed, e.g. out of memory)",
+                 "SIGSEGV": " (a crash inside SUMO or a compiled library)"}.get(name, "")
+        return f"WorkerDied: the run's process was ended by {name}{cause}"
+    lines = [line for line in stderr.strip().splitlines() if line.strip()]
+    last = f": {lines[-1].strip()[:300]}" if lines else ""
+    return f"WorkerDied: the run's process exited with code {returncode}{last}"
+
+
+def _record_death(spec: RunSpec, run_dir: Path, reason: str) -> None:
+    """A summary.json of status ``failed`` in the run folder (if the run made one), so that
+    the folder never looks like an earlier or a finished run."""
+    from sumo_lpv.outputs import write_json
+
+    if run_dir.is_dir():
+        write_json(run_dir / "summary.json", {"status": "failed", "error": reason,
+                                               "run": spec.name})
+
+
+def terminate_runs() -> None:
+    """Ask every run process still going to end (SIGTERM: it writes its summary)."""
+    with _running_lock:
+        for process in _running:
+            if process.poll() is None:
+                process.terminate()
 
 
 def finished_summary(run_dir: Path) -> dict | None:
@@ -48,6 +115,8 @@ def finished_summary(run_dir: Path) -> dict | None:
     try:
         summary = json.loads((run_dir / "summary.json").read_text())
     except (OSError, ValueError):
+        return None
+    if not isinstance(summary, dict):
         return None
     return summary if summary.get("status") in DONE_STATUSES else None
 
@@ -89,7 +158,23 @@ def write_results(path: Path, study: Study, rows: dict[int, dict]) -> None:
 
 def run_study(study: Study, out_dir: Path, workers: int | None = None,
               scheduler: str = "", progress: bool = True) -> list[dict]:
-    """Run every unfinished run of ``study`` into ``out_dir``; return the rows in order."""
+    """Run every unfinished run of ``study`` into ``out_dir``; return the rows in order.
+
+    SchedulerError (before anything is written) when the Dask scheduler address is
+    malformed or does not answer within CONNECT_TIMEOUT_S.
+    """
+    address = scheduler or study.scheduler
+    client = connect(address, "option '--scheduler'" if scheduler else
+                     f"{study.path}: key 'scheduler'") if address else None
+    try:
+        return _run_all(study, out_dir, workers, client, progress)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run_all(study: Study, out_dir: Path, workers: int | None, client,
+             progress: bool) -> list[dict]:
     out_dir.mkdir(parents=True, exist_ok=True)
     rows: dict[int, dict] = {}
     todo = []
@@ -104,7 +189,8 @@ def run_study(study: Study, out_dir: Path, workers: int | None = None,
     bar = _bar(len(study.runs), len(rows), progress)
     failed = 0
     specs = {spec.index: spec for spec in todo}
-    for outcome in _execute(todo, study, out_dir, workers, scheduler or study.scheduler):
+    count = workers or study.workers or os.cpu_count() or 1
+    for outcome in _execute(todo, study, out_dir, count, client):
         spec = specs[outcome["index"]]
         rows[spec.index] = _row(study, spec, outcome["summary"], outcome["error"])
         failed += bool(outcome["error"])
@@ -117,34 +203,68 @@ def run_study(study: Study, out_dir: Path, workers: int | None = None,
     return [rows[i] for i in sorted(rows)]
 
 
+def connect(address: str, where: str):
+    """A Dask client of the scheduler at ``address``; SchedulerError naming ``where``."""
+    from distributed import Client
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+    from distributed.comm.registry import backends
+
+    expected = "an address like tcp://host:8786"
+    try:
+        scheme, location = parse_address(address)
+        if scheme not in backends:
+            raise ValueError(f"unknown scheme '{scheme}'")
+        if scheme != "inproc":
+            parse_host_port(location)
+    except ValueError as exc:
+        raise SchedulerError(f"{where} must be {expected}, got {address!r} "
+                             f"({one_line(exc)})") from None
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerError(f"{where}: no Dask scheduler answers at {address} within "
+                             f"{CONNECT_TIMEOUT_S} s ({one_line(exc)})") from None
+
+
 def _bar(total: int, done: int, enabled: bool):
     if not enabled:
         return None
-    import sys
-
     from tqdm import tqdm
 
     return tqdm(total=total, initial=done, unit="run", file=sys.stderr, disable=None)
 
 
-def _execute(todo: list[RunSpec], study: Study, out_dir: Path, workers: int | None,
-             scheduler: str):
-    """Yield outcomes as runs finish, from a Dask cluster or a local process pool."""
+def _execute(todo: list[RunSpec], study: Study, out_dir: Path, count: int, client):
+    """Yield outcomes as runs finish, from a Dask cluster or ``count`` local slots."""
     if not todo:
         return
     args = [(spec, str(study.base), str(out_dir / spec.name)) for spec in todo]
-    if scheduler:
-        from dask.distributed import Client
-        from dask.distributed import as_completed as dask_completed
+    if client is not None:
+        from distributed import as_completed as dask_completed
 
-        with Client(scheduler) as client:
-            futures = [client.submit(run_one, *a, pure=False) for a in args]
-            for future in dask_completed(futures):
-                yield future.result()
+        tasks = {client.submit(run_isolated, *a, pure=False): a[0] for a in args}
+        try:
+            for task in dask_completed(tasks):
+                yield _dask_outcome(task, tasks[task])
+        finally:
+            client.cancel(list(tasks))
         return
-    count = workers or study.workers or os.cpu_count() or 1
-    with ProcessPoolExecutor(max_workers=min(count, len(todo)),
-                             mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(run_one, *a) for a in args]
-        for future in as_completed(futures):
-            yield future.result()
+    with ThreadPoolExecutor(max_workers=min(count, len(todo))) as pool:
+        futures = [pool.submit(run_isolated, *a) for a in args]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+            terminate_runs()
+
+
+def _dask_outcome(future, spec: RunSpec) -> dict:
+    """The outcome of a Dask task; a lost task (its worker died again and again) as a row."""
+    try:
+        return future.result()
+    except Exception as exc:
+        return {"index": spec.index, "summary": {},
+                "error": f"{type(exc).__name__}: {one_line(exc, 500)}"}

@@ -18,7 +18,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from sumo_lpv.config import ConfigError, read_toml, scenario_from_dict
+from sumo_lpv.config import read_toml, scenario_from_dict
+from sumo_lpv.errors import ConfigError
 
 
 @dataclass(frozen=True)

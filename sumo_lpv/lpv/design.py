@@ -13,12 +13,14 @@ import hashlib
 import json
 import os
 import platform
+import warnings
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 
+from sumo_lpv.errors import one_line
 from sumo_lpv.lpv import models
 from sumo_lpv.lpv.gain_schedule import GainSchedule
 from sumo_lpv.lpv.polytope import BoxPolytope
@@ -294,13 +296,32 @@ def load_design(settings: DesignSettings | None = None, cache: Path | None = Non
                 return design
     path = (cache or cache_dir()) / f"{key}.json"
     if path.exists():
-        return Design.load(path)
+        cached = _load_cached(path, key)
+        if cached is not None:
+            return cached
     design = synthesize_design(settings)
     if not design.passed:
         failures = [f for r in design.verification.values() for f in r.failures]
         raise RuntimeError("synthesised design failed verification: " + "; ".join(failures))
-    design.save(path)
+    try:
+        design.save(path)
+    except OSError as exc:  # the design is good; only the next run will solve it again
+        warnings.warn(f"{path}: cannot cache the design ({exc.strerror or exc})", stacklevel=2)
     return design
+
+
+def _load_cached(path: Path, key: str) -> Design | None:
+    """The design cached in ``path``, or None with a warning naming the file when it cannot
+    be read or is not the design of ``key`` (it is then synthesised again and rewritten)."""
+    try:
+        design = Design.load(path)
+        if design.settings.key() != key:
+            raise ValueError(f"it holds the design {design.settings.key()}")
+        return design
+    except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError) as exc:
+        warnings.warn(f"{path}: unreadable design cache entry ({type(exc).__name__}: "
+                      f"{one_line(exc, 120)}); synthesising it again", stacklevel=3)
+        return None
 
 
 def sample_time_ratio(settings: DesignSettings) -> int:

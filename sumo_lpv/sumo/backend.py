@@ -7,10 +7,16 @@ positions and navigation degrees happens here, in ``ApiBackend``.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+import os
+import sys
+import tempfile
+from collections.abc import Iterator
 from types import ModuleType
-from typing import Any, NamedTuple, Protocol
+from typing import IO, Any, NamedTuple, Protocol
 
+from sumo_lpv.errors import SimulationError, one_line
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.conventions import (
     cog_to_front_bumper,
@@ -48,8 +54,10 @@ class Surroundings(NamedTuple):
 class SumoBackend(Protocol):
     """What a run and an ego use of a running SUMO (sumo-lpv's frame and units)."""
 
+    errors: tuple[type[Exception], ...]  # what the calls below raise when SUMO refuses
+
     def start(self, args: list[str]) -> None:
-        """Start SUMO with these command-line options."""
+        """Start SUMO with these command-line options; SimulationError if it refuses."""
 
     def close(self) -> None: ...
 
@@ -120,13 +128,25 @@ class ApiBackend:
                 raise ValueError("sumo-gui needs the traci backend")
             module = importlib.import_module(module)
         self.api: Any = module  # libsumo or traci: the same functions, untyped
+        self.errors: tuple[type[Exception], ...] = (module.TraCIException,
+                                                    module.FatalTraCIError)
         self.gui = gui
         self.offset = cog_to_front
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
 
     def start(self, args: list[str]) -> None:
+        """Start SUMO; SimulationError with SUMO's own words when it refuses."""
         binary = binaries.binary("sumo-gui" if self.gui else "sumo")
-        self.api.start([str(binary), *args])
+        with tempfile.TemporaryFile(mode="w+") as said:
+            try:
+                with _stderr_into(said):
+                    self.api.start([str(binary), *args])
+            except self.errors as exc:
+                said.seek(0)
+                raise SimulationError(f"SUMO refused to start: "
+                                      f"{_sumo_message(said.read(), exc)}") from None
+            said.seek(0)
+            sys.stderr.write(said.read())  # what SUMO said while starting well, unchanged
 
     def close(self) -> None:
         self.api.close()
@@ -260,3 +280,27 @@ class ApiBackend:
 
     def vehicle_count(self) -> int:
         return int(self.api.vehicle.getIDCount())
+
+
+@contextlib.contextmanager
+def _stderr_into(file: IO[str]) -> Iterator[None]:
+    """File descriptor 2, where SUMO prints its errors, into ``file`` for a while (libsumo
+    runs in this process; a traci SUMO keeps the file as its stderr)."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    os.dup2(file.fileno(), 2)
+    try:
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def _sumo_message(said: str, exc: BaseException) -> str:
+    """One line of what SUMO printed (its errors) and what it raised."""
+    lines = [line.strip().removeprefix("Error: ") for line in said.splitlines()
+             if line.strip() and not line.startswith(("Warning", "Quitting"))]
+    printed, raised = " ".join(lines), one_line(exc)
+    if not printed:
+        return raised
+    return printed if raised in printed else f"{printed} ({raised})"

@@ -8,6 +8,8 @@ import subprocess
 from functools import cache
 from pathlib import Path
 
+from sumo_lpv.errors import SimulationError
+
 
 @cache
 def sumo_home() -> Path:
@@ -20,7 +22,7 @@ def sumo_home() -> Path:
         env = os.environ.get("SUMO_HOME")
         if env:
             return Path(env)
-        raise RuntimeError("SUMO not found: install the eclipse-sumo package") from None
+        raise SimulationError("SUMO not found: install the eclipse-sumo package") from None
 
 
 def binary(name: str) -> Path:
@@ -31,14 +33,14 @@ def binary(name: str) -> Path:
     found = shutil.which(name)
     if found:
         return Path(found)
-    raise RuntimeError(f"SUMO binary {name!r} not found under {sumo_home() / 'bin'}")
+    raise SimulationError(f"SUMO binary {name!r} not found under {sumo_home() / 'bin'}")
 
 
 def tool(relative: str) -> Path:
     """Path of a SUMO python tool, e.g. ``randomTrips.py``."""
     path = sumo_home() / "tools" / relative
     if not path.exists():
-        raise RuntimeError(f"SUMO tool {relative!r} not found under {sumo_home() / 'tools'}")
+        raise SimulationError(f"SUMO tool {relative!r} not found under {sumo_home() / 'tools'}")
     return path
 
 
@@ -48,10 +50,10 @@ def environment() -> dict[str, str]:
 
 
 def run(name: str, *args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    """Run a SUMO binary; raise RuntimeError with its stderr when it fails."""
+    """Run a SUMO binary; raise SimulationError with its stderr when it fails."""
     result = subprocess.run([str(binary(name)), *args], cwd=cwd, env=environment(),
                             capture_output=True, text=True)
     if result.returncode != 0:
         detail = (result.stderr or result.stdout).strip().splitlines()
-        raise RuntimeError(f"{name} failed: {detail[-1] if detail else result.returncode}")
+        raise SimulationError(f"{name} failed: {detail[-1] if detail else result.returncode}")
     return result

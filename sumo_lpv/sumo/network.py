@@ -20,15 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
+from sumo_lpv.errors import NetworkError, RouteError
+
 LANE_CHANGE_LENGTH = 40.0  # m
-
-
-class RouteError(ValueError):
-    """A route that does not fit the network; the message is one line."""
-
-
-class NetworkError(ValueError):
-    """A network file that cannot be read; the message is one line."""
 
 
 @cache

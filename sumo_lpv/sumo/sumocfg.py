@@ -5,9 +5,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-
-class SumocfgError(ValueError):
-    pass
+from sumo_lpv.errors import SumocfgError
 
 
 def read_sumocfg(path: Path) -> tuple[Path, list[Path]]:
