@@ -1,4 +1,5 @@
-"""Run outputs: the trajectory CSV (written and flushed as it goes), summary and config."""
+"""Run outputs: the trajectory CSV (written and flushed as it goes), summary and config;
+reading sumo-lpv's CSV files back."""
 
 from __future__ import annotations
 
@@ -6,10 +7,15 @@ import csv
 import json
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import tomli_w
 
 from sumo_lpv.columns import LOG_COLUMNS, TRAJECTORY_COLUMNS
+from sumo_lpv.errors import DataFileError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 NUMERIC_COLUMNS = len(LOG_COLUMNS)  # numbers first, then the labels of CONTEXT_COLUMNS
 FLUSH_EVERY = 50  # rows
@@ -73,3 +79,23 @@ def write_toml(path: Path, data: dict) -> None:
         return value
 
     path.write_text(tomli_w.dumps(clean(data)))
+
+
+def read_table(path: Path, what: str, required: tuple[str, ...]) -> pd.DataFrame:
+    """A CSV file sumo-lpv wrote (``what``: "a run's trajectory.csv", ...) with the
+    ``required`` columns and at least one row; DataFileError naming the file otherwise."""
+    import pandas as pd
+
+    try:
+        table = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        raise DataFileError(f"{path}: empty file (expected {what})") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise DataFileError(f"{path}: not a CSV file ({type(exc).__name__}; expected "
+                            f"{what})") from None
+    missing = [c for c in required if c not in table.columns]
+    if missing:
+        raise DataFileError(f"{path}: not {what} (no column '{missing[0]}')")
+    if table.empty:
+        raise DataFileError(f"{path}: holds no rows yet")
+    return table

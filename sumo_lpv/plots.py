@@ -10,13 +10,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import pandas as pd
 
-from sumo_lpv.errors import DataFileError
-
-PLOTTED_COLUMNS = ("time_s", "x_m", "y_m", "x_ref_m", "y_ref_m", "speed_mps", "speed_ref_mps",
-                   "yaw_rate_radps", "yaw_rate_ref_radps", "err_long_m", "err_lat_m",
-                   "force_n", "steer_rad")
+from sumo_lpv.columns import TRAJECTORY_COLUMNS
+from sumo_lpv.outputs import read_table
 
 
 def _network_of(run_dir: Path) -> Path | None:
@@ -41,26 +37,10 @@ def _network_lines(net_file: Path | None):
             yield xs, ys
 
 
-def read_trajectory(path: Path) -> pd.DataFrame:
-    """A run's trajectory.csv with at least one row; DataFileError naming the file."""
-    try:
-        data = pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        raise DataFileError(f"{path}: empty file (expected a run's trajectory.csv)") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{path}: not a CSV file ({type(exc).__name__})") from None
-    missing = [c for c in PLOTTED_COLUMNS if c not in data.columns]
-    if missing:
-        raise DataFileError(f"{path}: not a sumo-lpv trajectory.csv (no column '{missing[0]}')")
-    if data.empty:
-        raise DataFileError(f"{path}: holds no rows (the run ended before its first step)")
-    return data
-
-
 def plot_run(run_dir: Path) -> list[Path]:
     """Write plots/*.png for the run in ``run_dir``; return their paths."""
     run_dir = Path(run_dir)
-    data = read_trajectory(run_dir / "trajectory.csv")
+    data = read_table(run_dir / "trajectory.csv", "a run's trajectory.csv", TRAJECTORY_COLUMNS)
     out = run_dir / "plots"
     out.mkdir(exist_ok=True)
     written = []

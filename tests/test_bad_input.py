@@ -184,7 +184,7 @@ CASES: dict[str, tuple[Callable[[Ctx], list[str]], tuple[str, ...]]] = {
                                 ("results.csv", "empty")),
     "report on foreign results": (
         lambda c: ["report", str(c.write("r/results.csv", "a,b\n1,2\n").parent)],
-        ("results.csv", "'status'")),
+        ("results.csv", "no column 'run'")),
     "report on binary results": (
         lambda c: ["report", str(c.write("r/results.csv", b"\xff\xfe\x00\x81" * 50).parent)],
         ("results.csv",)),

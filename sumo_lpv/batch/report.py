@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from sumo_lpv.errors import DataFileError
+from sumo_lpv.outputs import read_table
 
 METRICS = (
     ("rmse_lat_m", "lateral RMSE [m]"),
@@ -30,23 +30,6 @@ METRICS = (
 )
 GROUP_KEYS = ("controller", "density")
 REQUIRED_COLUMNS = ("run", "status")  # what makes a results.csv one of ours
-
-
-def read_results(path: Path) -> pd.DataFrame:
-    """A study's results.csv; DataFileError naming the file when it is not one."""
-    try:
-        results = pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        raise DataFileError(f"{path}: empty file (expected a study's results.csv)") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise DataFileError(f"{path}: not a CSV file ({type(exc).__name__})") from None
-    missing = [c for c in REQUIRED_COLUMNS if c not in results.columns]
-    if missing:
-        raise DataFileError(f"{path}: not a sumo-lpv results.csv (no column "
-                            f"{', '.join(repr(c) for c in missing)})")
-    if results.empty:
-        raise DataFileError(f"{path}: holds no runs yet")
-    return results
 
 
 def aggregate(results: pd.DataFrame) -> pd.DataFrame:
@@ -87,7 +70,7 @@ def markdown(table: pd.DataFrame) -> str:
 def write_report(study_dir: Path) -> list[Path]:
     """report.csv, report.md and plots/*.png of a study folder; returns the files."""
     study_dir = Path(study_dir)
-    results = read_results(study_dir / "results.csv")
+    results = read_table(study_dir / "results.csv", "a study's results.csv", REQUIRED_COLUMNS)
     table = aggregate(results)
     written = [study_dir / "report.csv", study_dir / "report.md"]
     table.to_csv(written[0], index=False)
