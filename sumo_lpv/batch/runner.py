@@ -83,7 +83,10 @@ def run_isolated(spec: RunSpec, base: str, run_dir: str) -> dict:
 
 def _death_reason(returncode: int, stderr: str) -> str:
     if returncode < 0:
-        name = signal.Signals(-returncode).name
+        try:
+            name = signal.Signals(-returncode).name
+        except ValueError:  # a signal without a name (real-time signals)
+            name = f"signal {-returncode}"
         cause = {"SIGKILL": " (killed, e.g. out of memory)",
                  "SIGSEGV": " (a crash inside SUMO or a compiled library)"}.get(name, "")
         return f"WorkerDied: the run's process was ended by {name}{cause}"
