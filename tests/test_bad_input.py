@@ -179,6 +179,11 @@ CASES: dict[str, tuple[Callable[[Ctx], list[str]], tuple[str, ...]]] = {
     "scheduler without port": (lambda c: ["batch", c.study("[vary]\nseed = [1]\n"),
                                           "--scheduler", "tcp://localhost"],
                                ("--scheduler",)),
+    "malformed scheduler key": (lambda c: ["batch", c.study('scheduler = "foo://x"\n'
+                                                           "[vary]\nseed = [1]\n")],
+                                ("study.toml", "'scheduler'", "foo://x")),
+    "study out is a file": (lambda c: ["batch", c.study("[vary]\nseed = [1]\n"), "--out",
+                                       str(c.write("f.txt", "keep"))], ("--out", "f.txt")),
     "report without results": (lambda c: ["report", str(c.tmp)], ("results.csv",)),
     "report on empty results": (lambda c: ["report", str(c.write("r/results.csv", "").parent)],
                                 ("results.csv", "empty")),
