@@ -30,7 +30,7 @@ SUMMARY_KEYS = (
     "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3",
 )
 TIMING_KEYS = ("wall_time_s",)
-CONNECT_TIMEOUT_S = 4  # a scheduler that does not answer within this is unreachable
+CONNECT_TIMEOUT_S = 3  # a scheduler that does not answer within this is unreachable
 _running: set[subprocess.Popen] = set()  # the run processes this process started
 _running_lock = threading.Lock()
 
