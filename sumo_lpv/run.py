@@ -16,6 +16,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from sumo_lpv.errors import SimulationError, one_line
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.run_folder import claim_folder
+from sumo_lpv.run_folder import check_folder, claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.file_list import file_list
 from sumo_lpv.vehicle import BodyGeometry
@@ -118,18 +119,21 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
             overwrite: bool = False) -> RunResult:
     """Run ``scenario``; write trajectory.csv, summary.json, config.toml (and plots/).
 
-    ``out_dir`` is claimed first (run_folder: a folder holding a run is refused unless
-    ``overwrite``). However the run ends, summary.json says how: a finished status,
+    Bad input (a folder holding a run without ``overwrite``, see run_folder; a route that
+    does not fit the network; too much traffic) is refused before ``out_dir`` is touched.
+    Once it is claimed, however the run ends, summary.json says how: a finished status,
     ``interrupted`` (KeyboardInterrupt, raised again) or ``failed`` with the error (raised
     again; SUMO's own errors as SimulationError).
     """
+    check_folder(out_dir, overwrite)
+    net, route = _checked_inputs(scenario)
     claim_folder(out_dir, overwrite)
     books = _Books()
     wall_start = time.perf_counter()
     session: _Session | None = None
     try:
         with tempfile.TemporaryDirectory(prefix="sumo-lpv-links-") as links:
-            session = _set_up(scenario, out_dir, backend, Path(links))
+            session = _set_up(scenario, out_dir, backend, net, route, Path(links))
             _simulate(session, books, progress)
     except KeyboardInterrupt:
         books.status = "interrupted"
@@ -166,15 +170,25 @@ def _simulate(session: _Session, books: _Books,
             session.backend.close()
 
 
-def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None,
-            links: Path) -> _Session:
-    """Route, reference path, controller, traffic and ego; config.toml written."""
-    from sumo_lpv.sumo.backend import ApiBackend
+def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str]]:
+    """The network (sumolib) and the ego's route; RouteError, NetworkError or ConfigError
+    (too much traffic) before anything is written."""
     from sumo_lpv.sumo.network import read_net
-    from sumo_lpv.sumo.traffic import random_traffic
+    from sumo_lpv.sumo.traffic import check_traffic_size
 
     net = read_net(scenario.network)
     route = resolve_route(scenario, net)
+    if scenario.sumocfg is None:
+        check_traffic_size(scenario.network, scenario.density, scenario.duration)
+    return net, route
+
+
+def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net: Any,
+            route: list[str], links: Path) -> _Session:
+    """Reference path, controller, traffic and ego on ``route``; config.toml written."""
+    from sumo_lpv.sumo.backend import ApiBackend
+    from sumo_lpv.sumo.traffic import random_traffic
+
     resolved = scenario_to_dict(scenario)
     resolved["ego"].update(route=route, via=[], **{"from": "", "to": ""})
     write_toml(out_dir / "config.toml", resolved)

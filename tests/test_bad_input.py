@@ -166,6 +166,9 @@ CASES: dict[str, tuple[Callable[[Ctx], list[str]], tuple[str, ...]]] = {
     "out holds a run": (lambda c: ["run", c.scenario('[ego]\nroute = ["AB", "BC"]\n'),
                                    "--out", str(c.finished_run())],
                         ("earlier", "--overwrite")),
+    "bad route, --overwrite of a finished run": (
+        lambda c: ["run", c.scenario('[ego]\nroute = ["BC", "AB"]\n'), "--out",
+                   str(c.finished_run()), "--overwrite"], ("not connected",)),
     # batch, report, plot, networks
     "study file missing": (lambda c: ["batch", str(c.tmp / "nothing.toml")],
                            ("nothing.toml",)),
@@ -256,8 +259,9 @@ def test_bad_input_is_one_line_exit_2_and_nothing_earlier_changes(case, networks
     after = snapshot(ctx.tmp)
     assert {p: after.get(p) for p in before} == before  # every earlier file unchanged
     summary = ctx.tmp / "out" / "summary.json"
-    if summary.exists():  # a run that failed says so
+    if summary.exists():  # a run that failed after it started says so
         assert json.loads(summary.read_text())["status"] == "failed"
+        assert "SUMO" in lines[0]  # only SUMO's refusals come after the folder is claimed
 
 
 def test_unwritable_run_folder_is_one_line(networks, tmp_path, capfd, own_signals):

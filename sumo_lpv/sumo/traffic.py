@@ -23,6 +23,15 @@ def expected_vehicles(net: Path, density: float, end: float) -> float:
     return density * lanes_km * end / 3600.0
 
 
+def check_traffic_size(net: Path, density: float, end: float) -> None:
+    """ConfigError when the traffic would exceed MAX_VEHICLES."""
+    vehicles = expected_vehicles(net, density, end)
+    if vehicles > MAX_VEHICLES:
+        raise ConfigError(f"{net}: keys 'density' and 'duration': {density:g} vehicles / h / km "
+                          f"of lane for {end:g} s would insert {vehicles:.0f} vehicles, more "
+                          f"than {MAX_VEHICLES}")
+
+
 def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: float) -> Path | None:
     """Write ``traffic.rou.xml``: ``density`` vehicles per hour per km of lane, until ``end`` s.
 
@@ -33,11 +42,7 @@ def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: flo
     """
     if density <= 0:
         return None
-    vehicles = expected_vehicles(net, density, end)
-    if vehicles > MAX_VEHICLES:
-        raise ConfigError(f"{net}: keys 'density' and 'duration': {density:g} vehicles / h / km "
-                          f"of lane for {end:g} s would insert {vehicles:.0f} vehicles, more "
-                          f"than {MAX_VEHICLES}")
+    check_traffic_size(net, density, end)
     out_dir = out_dir.resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
     args = [
