@@ -213,3 +213,33 @@ def test_a_corrupt_cache_entry_is_named_and_recomputed(tmp_path, monkeypatch, sh
             loaded = design_module.load_design(settings, cache=tmp_path)
         assert loaded is solved
         assert design_module.Design.load(entry).settings.key() == settings.key()  # rewritten
+
+
+@pytest.mark.slow
+def test_the_runs_of_a_killed_study_end_with_it(networks, tmp_path):
+    """No orphan keeps writing a run folder that a resumed study (or a Dask retry) reuses."""
+    laps = ", ".join(['"north", "south"'] * 30)
+    path = tmp_path / "study.toml"
+    path.write_text(f'network = "{networks["ring"]}"\nduration = 1500.0\ndensity = 0.0\n'
+                    f'[ego]\nroute = [{laps}]\n[vary]\nseed = [1, 2]\n')
+    out = tmp_path / "out"
+    study = cli("batch", str(path), "--workers", "2", "--out", str(out), "--quiet")
+    deadline = time.monotonic() + 120
+    trajectories = [out / f"00{i}_seed={i + 1}" / "trajectory.csv" for i in range(2)]
+    while not all(t.exists() and t.read_text().count("\n") > 100 for t in trajectories):
+        assert study.poll() is None and time.monotonic() < deadline, study.stderr.read()
+        time.sleep(0.1)
+    study.kill()
+    study.wait()
+
+    def orphans() -> list[psutil.Process]:
+        return [p for p in psutil.process_iter(["cmdline"])
+                if "sumo_lpv.batch.child" in (p.info["cmdline"] or [])
+                and any(str(out) in part for part in p.info["cmdline"])]
+
+    deadline = time.monotonic() + 30
+    while orphans():
+        assert time.monotonic() < deadline, "a run outlived its study"
+        time.sleep(0.2)
+    for trajectory in trajectories:
+        assert summary_of(trajectory.parent)["status"] == "interrupted"
