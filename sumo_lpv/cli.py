@@ -186,7 +186,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     except RouteError as exc:
         raise UsageError(f"{args.target}: key 'ego': {exc}") from None
     except KeyboardInterrupt as exc:
-        raise _RunInterrupted(exc, out) from None
+        raise _Interrupted(exc, f"the rows so far and summary.json (status interrupted) are "
+                                f"in {out}") from None
     finally:
         if progress is not None:
             progress.close()
@@ -203,11 +204,11 @@ def _number(value: float | None) -> str:
     return "-" if value is None else f"{value:.3f}"
 
 
-class _RunInterrupted(KeyboardInterrupt):
-    """A run ended by a signal: where its rows and summary are."""
+class _Interrupted(KeyboardInterrupt):
+    """A command ended by a signal, with what it leaves behind."""
 
-    def __init__(self, cause: KeyboardInterrupt, out: Path) -> None:
-        super().__init__(f"the rows so far and summary.json (status interrupted) are in {out}")
+    def __init__(self, cause: KeyboardInterrupt, left: str) -> None:
+        super().__init__(left)
         self.code = exit_code(cause)
 
 
@@ -241,7 +242,12 @@ def cmd_batch(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("runs") / study.name
     if out.exists() and not out.is_dir():
         raise UsageError(f"option '--out': {out} is a file, expected a study folder")
-    rows = run_study(study, out, args.workers, args.scheduler or "", progress=not args.quiet)
+    try:
+        rows = run_study(study, out, args.workers, args.scheduler or "",
+                         progress=not args.quiet)
+    except KeyboardInterrupt as exc:
+        raise _Interrupted(exc, f"the finished runs are in {out / 'results.csv'}; the same "
+                                f"command resumes the study") from None
     failed = sum(row["status"] != "ok" for row in rows)
     print(f"{len(rows)} runs, {failed} failed -> {out / 'results.csv'}")
     return 0
@@ -353,7 +359,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # an output that cannot be written, a file that cannot be read
         where = f"{exc.filename}: " if exc.filename else ""
         return _fail(f"{where}{exc.strerror or one_line(exc)}")
-    except _RunInterrupted as exc:
+    except _Interrupted as exc:
         print(f"sumo-lpv: interrupted; {exc}", file=sys.stderr)
         return exc.code
     except KeyboardInterrupt as exc:
