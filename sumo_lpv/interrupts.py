@@ -4,6 +4,7 @@ computed so far are written and the summary says ``interrupted``."""
 from __future__ import annotations
 
 import signal
+import threading
 from types import FrameType
 
 
@@ -20,7 +21,9 @@ def _raise(signal_number: int, _frame: FrameType | None) -> None:
 
 
 def interrupt_on_termination() -> None:
-    """Install the handlers (in the main thread of a program, as the CLI does)."""
+    """Install the handlers (only the main thread may; elsewhere this does nothing)."""
+    if threading.current_thread() is not threading.main_thread():
+        return
     for name in ("SIGTERM", "SIGHUP"):
         if hasattr(signal, name):  # no SIGHUP on Windows
             signal.signal(getattr(signal, name), _raise)
