@@ -253,7 +253,7 @@ def test_bad_input_is_one_line_exit_2_and_nothing_earlier_changes(case, networks
     out, err = capfd.readouterr()
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
-    assert "Traceback" not in err and out == ""
+    assert "Traceback" not in err and out == "", (out, err)
     for text in expected:
         assert text in lines[0], (text, lines[0])
     after = snapshot(ctx.tmp)
