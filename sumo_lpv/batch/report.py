@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from sumo_lpv.outputs import read_table
+
 METRICS = (
     ("rmse_lat_m", "lateral RMSE [m]"),
     ("max_abs_lat_m", "max abs lateral error [m]"),
@@ -27,6 +29,7 @@ METRICS = (
     ("mean_vehicles", "vehicles in the network"),
 )
 GROUP_KEYS = ("controller", "density")
+REQUIRED_COLUMNS = ("run", "status")  # what makes a results.csv one of ours
 
 
 def aggregate(results: pd.DataFrame) -> pd.DataFrame:
@@ -67,7 +70,7 @@ def markdown(table: pd.DataFrame) -> str:
 def write_report(study_dir: Path) -> list[Path]:
     """report.csv, report.md and plots/*.png of a study folder; returns the files."""
     study_dir = Path(study_dir)
-    results = pd.read_csv(study_dir / "results.csv")
+    results = read_table(study_dir / "results.csv", "a study's results.csv", REQUIRED_COLUMNS)
     table = aggregate(results)
     written = [study_dir / "report.csv", study_dir / "report.md"]
     table.to_csv(written[0], index=False)
