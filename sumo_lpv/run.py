@@ -32,9 +32,11 @@ from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run_folder import check_folder, claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.file_list import file_list
+from sumo_lpv.sumo.ssm import SafetyMeasures, read_safety_measures, ssm_options
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
+SSM_FILE = "ssm.xml"  # SUMO's SSM device output of the ego, in the run folder
 SUMO_ARRIVAL_DISTANCE = 15.0  # m: a SUMO-driven ego gone this close to the end arrived
 
 
@@ -212,8 +214,8 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     else:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner")
-    return _Session(scenario, out_dir, path, controller, backend, ego,
-                    sumo_args(scenario, routes, links), route, body)
+    args = sumo_args(scenario, routes, links) + ssm_options(ego_id, out_dir / SSM_FILE)
+    return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body)
 
 
 def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
@@ -331,4 +333,17 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "mean_vehicles": float(np.mean(books.vehicles)) if books.vehicles else 0.0,
         "rms_jerk_mps3": rms(jerk),
         "design_key": controller.design_key if controller else None,
+        **_safety_summary(scenario, session),
     }
+
+
+def _safety_summary(scenario: Scenario, session: _Session | None) -> dict:
+    """The ego's SSM conflicts (``sumo.ssm``), once SUMO has written them."""
+    if session is None:
+        measures = SafetyMeasures(0, 0, None, None, None)
+    else:
+        measures = read_safety_measures(session.out_dir / SSM_FILE, scenario.ego.vehicle_id)
+    return {"ssm_conflicts": measures.conflicts,
+            "ssm_serious_conflicts": measures.serious_conflicts,
+            "min_ttc_s": measures.min_ttc_s, "min_pet_s": measures.min_pet_s,
+            "max_drac_mps2": measures.max_drac_mps2}

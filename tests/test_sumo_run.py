@@ -110,6 +110,10 @@ def test_slow_leader_is_followed_with_a_positive_gap(networks, tmp_path):
     assert gap[following].min() > 0.0
     speed = col(rows, "speed_mps")[following]
     assert speed[-100:].max() < 3.3  # no faster than the leader once behind it
+    # the ego carries SUMO's SSM device; catching up smoothly is no serious conflict
+    assert (tmp_path / "ssm.xml").is_file()
+    assert summary["ssm_serious_conflicts"] == 0
+    assert summary["min_ttc_s"] is None or summary["min_ttc_s"] >= 1.5
 
 
 def test_the_path_knows_the_stop_line_and_link_of_its_signal(networks):

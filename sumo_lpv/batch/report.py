@@ -26,6 +26,10 @@ METRICS = (
     ("route_completed", "route completed [share]"),
     ("collisions", "collisions"),
     ("red_light_violations", "red-light violations"),
+    ("ssm_serious_conflicts", "serious SSM conflicts (TTC < 1.5 s or PET < 1 s)"),
+    ("min_ttc_s", "minimum TTC [s]"),
+    ("min_pet_s", "minimum PET [s]"),
+    ("max_drac_mps2", "maximum DRAC [m/s^2]"),
     ("mean_vehicles", "vehicles in the network"),
 )
 GROUP_KEYS = ("controller", "density")

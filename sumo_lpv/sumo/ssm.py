@@ -46,8 +46,12 @@ def read_safety_measures(output: Path, vehicle_id: str) -> SafetyMeasures:
     pet: list[float] = []
     drac: list[float] = []
     conflicts = serious = 0
-    if output.is_file() and output.stat().st_size:
-        for conflict in ET.parse(output).getroot().iter("conflict"):
+    text = output.read_text() if output.is_file() else ""
+    # from the root element on: SUMO's header comment repeats the options, and a "--" in a
+    # path there would make the comment, and so the file, malformed XML
+    start = text.find("<SSMLog")
+    if start >= 0:
+        for conflict in ET.fromstring(text[start:]).iter("conflict"):
             if vehicle_id not in (conflict.get("ego"), conflict.get("foe")):
                 continue
             conflicts += 1
