@@ -29,14 +29,13 @@ from sumo_lpv.errors import SimulationError, one_line
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.run_folder import check_folder, claim_folder
+from sumo_lpv.run_folder import SSM_OUTPUT, check_folder, claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.file_list import file_list
 from sumo_lpv.sumo.ssm import SafetyMeasures, read_safety_measures, ssm_options
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
-SSM_FILE = "ssm.xml"  # SUMO's SSM device output of the ego, in the run folder
 SUMO_ARRIVAL_DISTANCE = 15.0  # m: a SUMO-driven ego gone this close to the end arrived
 
 
@@ -214,7 +213,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     else:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner")
-    args = sumo_args(scenario, routes, links) + ssm_options(ego_id, out_dir / SSM_FILE)
+    args = sumo_args(scenario, routes, links) + ssm_options(ego_id, out_dir / SSM_OUTPUT)
     return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body)
 
 
@@ -342,7 +341,7 @@ def _safety_summary(scenario: Scenario, session: _Session | None) -> dict:
     if session is None:
         measures = SafetyMeasures(0, 0, None, None, None)
     else:
-        measures = read_safety_measures(session.out_dir / SSM_FILE, scenario.ego.vehicle_id)
+        measures = read_safety_measures(session.out_dir / SSM_OUTPUT, scenario.ego.vehicle_id)
     return {"ssm_conflicts": measures.conflicts,
             "ssm_serious_conflicts": measures.serious_conflicts,
             "min_ttc_s": measures.min_ttc_s, "min_pet_s": measures.min_pet_s,

@@ -16,8 +16,9 @@ from pathlib import Path
 from sumo_lpv.errors import RunFolderError
 
 RUN_MARKERS = ("summary.json", "trajectory.csv")
-RUN_OUTPUTS = ("summary.json", "summary.tmp", "trajectory.csv", "config.toml", "plots",
-               "traffic")
+SSM_OUTPUT = "ssm.xml"  # SUMO's SSM device output of the ego
+RUN_OUTPUTS = ("summary.json", "summary.tmp", "trajectory.csv", "config.toml", SSM_OUTPUT,
+               "plots", "traffic")
 
 
 def holds_run(folder: Path) -> bool:
