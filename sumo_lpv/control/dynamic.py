@@ -11,6 +11,12 @@ An acceleration feedforward is ours: the reference acceleration a_ref needs an e
 M a_ref in the filter state, so u_f gets (e_F - K[:, F]) M a_ref, the input that holds the
 filter at that force with the feedback K acting on it. Without it the speed lags every ramp,
 since the loop has no integral on v.
+
+Low-speed force compensation is ours too (``low_speed``): below the polytope's lowest v the
+gains and N_ff of v_min model the resistance as the linear damping F_df(v_min) v / v_min,
+while the plant has a nearly constant rolling friction (603 N at any v > 0.1 m/s): the loop
+under-supplies force at start and stop. The missing F_df(v_ref) - F_df(v_min) v_ref / v_min
+(zero from v_min up) is added to the force feedforward like M a_ref.
 """
 
 from __future__ import annotations
@@ -43,9 +49,28 @@ class DynamicGains(NamedTuple):
     min_force: float  # N
     max_force: float  # N
     max_steer: float  # rad
+    low_speed: bool  # add the low-speed resistance compensation
+    drag_factor: float  # N s^2/m^2
+    friction_force: float  # N
+    friction_fade_speed: float  # m/s
     memory: np.ndarray  # (3,): applied force [N], steering [rad], yaw-rate integral [rad]
     counts: np.ndarray  # int64 (2,): saturated samples, clamped scheduling points
     work: np.ndarray  # (12,) room for the interpolated gain
+
+
+@njit(cache=True)
+def _resistance(g, v):
+    """F_df(v) [N] of the model (as ``VehicleParams.resistance``)."""
+    v = max(v, 0.0)
+    return g.drag_factor * v * v + g.friction_force * min(1.0, v / g.friction_fade_speed)
+
+
+@njit(cache=True)
+def low_speed_force(g, v_ref):
+    """Force [N] the linear model misses below v_min: F_df(v_ref) - F_df(v_min) v_ref / v_min."""
+    if not g.low_speed or v_ref >= g.v_min:
+        return 0.0
+    return _resistance(g, v_ref) - _resistance(g, g.v_min) * max(v_ref, 0.0) / g.v_min
 
 
 @njit(cache=True)
@@ -64,7 +89,7 @@ def dynamic_step(g, state, v_ref, omega_ref, accel_ref, hold):
             g.counts[1] += 1
         n = feedforward_at(g.feedforward, v_s, sigma)
     x0, x1, x2 = state.speed, state.slip, state.yaw_rate
-    f_ref = g.mass * accel_ref
+    f_ref = g.mass * accel_ref + low_speed_force(g, v_ref)
     u_force = (k[0] * x0 + k[1] * x1 + k[2] * x2 + k[3] * force0 + k[4] * steer0
                + k[5] * integral + n[0] * v_ref + n[1] * omega_ref + (1.0 - k[3]) * f_ref)
     u_steer = (k[6] * x0 + k[7] * x1 + k[8] * x2 + k[9] * force0 + k[10] * steer0
@@ -99,8 +124,10 @@ class DynamicLPV:
         sigma_offset: float,
         sample_time_s: float,
         fixed_point: tuple[float, float] | None = None,
+        low_speed: bool = True,
     ) -> None:
-        """``fixed_point`` (v, sigma) freezes gain and feedforward there (no scheduling)."""
+        """``fixed_point`` (v, sigma) freezes gain and feedforward there (no scheduling);
+        ``low_speed`` adds the low-speed force compensation."""
         self.schedule = schedule
         self.params = params
         self.sample_time_s = sample_time_s
@@ -112,8 +139,9 @@ class DynamicLPV:
         self.gains = DynamicGains(
             schedule.table, grid, fixed_gain, fixed_ff, schedule.polytope.lower[0],
             sigma_offset, 1.0 - math.exp(-filter_gain * sample_time_s), sample_time_s,
-            params.mass, params.min_force, params.max_force, params.max_steer,
-            np.zeros(3), np.zeros(2, dtype=np.int64), np.empty(12))
+            params.mass, params.min_force, params.max_force, params.max_steer, low_speed,
+            params.drag_factor, params.friction_force, params.friction_fade_speed, np.zeros(3),
+            np.zeros(2, dtype=np.int64), np.empty(12))
 
     @property
     def saturation_count(self) -> int:

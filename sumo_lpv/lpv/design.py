@@ -34,6 +34,8 @@ SHIPPED_DESIGN = Path(__file__).with_name("data") / "default_design.json"
 DESIGN_ENV = "SUMO_LPV_DESIGN"
 """Environment variable naming a design file to use instead of the shipped one (for the
 settings it was made with), e.g. one written by ``sumo-lpv synthesize --save``."""
+PAPER_DESIGN = SHIPPED_DESIGN.with_name("paper_design.json")
+"""The design of ``PAPER_SETTINGS`` (filter gain 10), shipped for the ``lpv-paper`` cascade."""
 
 
 @dataclass(frozen=True)
@@ -57,7 +59,12 @@ class KinematicDesignSettings:
 
 @dataclass(frozen=True)
 class DynamicDesignSettings:
-    """Inner-loop design: the paper's bounds and Q/R, decay 3, a disk for 0.01 s sampling."""
+    """Inner-loop design: the paper's bounds and Q/R, decay 3, a disk for 0.01 s sampling.
+
+    The filter gain gamma is not given by the paper. 50 1/s (the filter's lag 0.02 s) is
+    the default; 10 1/s (``PAPER_SETTINGS``, the ``lpv-paper`` cascade) lags the speed by
+    0.1 s. Both designs verify; the filter pole -gamma lies in the disk for both.
+    """
 
     v_bounds: tuple[float, float] = (1.0, 18.0)  # m/s
     sigma_bounds: tuple[float, float] = (0.0873, 0.9599)  # rad, sigma = delta + offset
@@ -66,7 +73,7 @@ class DynamicDesignSettings:
     min_decay: float = 3.0  # 1/s
     disk_center: float = 60.0  # disk centred at s = -60 ...
     disk_radius: float = 60.0  # ... of radius 60, so the loop holds at 0.01 s
-    filter_gain: float = 10.0  # 1/s, Apkarian filter gamma (not given by the paper)
+    filter_gain: float = 50.0  # 1/s, Apkarian filter gamma (not given by the paper; see below)
     sigma_offset: float = models.DEFAULT_SIGMA_OFFSET  # rad
     state_scale: tuple[float, ...] = (10.0, 0.05, 0.5, 2000.0, 0.4, 0.1)
     input_scale: tuple[float, float] = (2000.0, 0.4)
@@ -280,16 +287,20 @@ def cache_dir() -> Path:
     return Path(root) if root else Path.home() / ".cache" / "sumo-lpv" / "designs"
 
 
+PAPER_SETTINGS = DesignSettings(dynamic=DynamicDesignSettings(filter_gain=10.0))
+"""The settings of the ``lpv-paper`` cascade: the default ones with the filter gain 10 1/s."""
+
+
 def load_design(settings: DesignSettings | None = None, cache: Path | None = None) -> Design:
     """The design of ``settings`` (default: the default settings): the file named by
-    ``$SUMO_LPV_DESIGN`` or the shipped one when it was made with these settings, else a
+    ``$SUMO_LPV_DESIGN`` or a shipped one (default, paper) made with these settings, else a
     cached or freshly synthesised one."""
     settings = settings or DesignSettings()
     key = settings.key()
     given = os.environ.get(DESIGN_ENV)
     if given and not Path(given).is_file():
         raise FileNotFoundError(f"${DESIGN_ENV} names {given}, which is not a file")
-    for candidate in ([Path(given)] if given else []) + [SHIPPED_DESIGN]:
+    for candidate in ([Path(given)] if given else []) + [SHIPPED_DESIGN, PAPER_DESIGN]:
         if candidate.exists():
             design = Design.load(candidate)
             if design.settings.key() == key:
@@ -324,6 +335,11 @@ def _load_cached(path: Path, key: str) -> Design | None:
         return None
 
 
+def paper_design() -> Design:
+    """The shipped design of ``PAPER_SETTINGS``."""
+    return load_design(PAPER_SETTINGS)
+
+
 def sample_time_ratio(settings: DesignSettings) -> int:
     """Inner steps per outer step (0.1 s / 0.01 s = 10); ValueError unless an integer."""
     ratio = settings.kinematic.sample_time_s / settings.dynamic.sample_time_s
@@ -340,6 +356,7 @@ __all__ = [
     "KinematicDesignSettings",
     "LoopDesign",
     "load_design",
+    "paper_design",
     "synthesize_design",
     "verify_design",
 ]

@@ -19,15 +19,18 @@ class ReferencePoint(NamedTuple):
     speed: float
     yaw_rate: float
     accel: float = 0.0
-    curvature: float = 0.0
+    curvature: float = 0.0  # 1/m, of the path
+    sideslip: float = 0.0  # rad, path heading minus yaw: the sideslip the yaw assumes
 
 
 @njit(cache=True)
 def reference_point(grid, table, s, v, a, slip):
     """``reference_at`` on a path's arrays (``ArcPath.s``, ``ArcPath.table``)."""
     x, y, heading, kappa, dkappa = path_point(grid, table, s)
-    return ReferencePoint(x, y, heading - steady_slip(slip, v, kappa), v,
-                          v * kappa - steady_slip_rate(slip, v, a, kappa, dkappa), a, kappa)
+    alpha = steady_slip(slip, v, kappa)
+    return ReferencePoint(x, y, heading - alpha, v,
+                          v * kappa - steady_slip_rate(slip, v, a, kappa, dkappa), a, kappa,
+                          alpha)
 
 
 def reference_at(path: ArcPath, s: float, v: float, a: float,
