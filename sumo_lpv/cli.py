@@ -96,33 +96,41 @@ def cmd_synthesize(args: argparse.Namespace) -> int:
 
 
 def cmd_circuit(args: argparse.Namespace) -> int:
-    from sumo_lpv.closed_loop import simulate, tracking_metrics, write_log_csv
-    from sumo_lpv.control.cascade import LPVCascade
-    from sumo_lpv.planning.slip import SteadySlip
-    from sumo_lpv.planning.speed_profile import SpeedLimits
-    from sumo_lpv.planning.synthetic import paper_circuit
-    from sumo_lpv.planning.trajectory import Trajectory
+    from sumo_lpv.circuit import drive_circuit
+    from sumo_lpv.closed_loop import write_log_csv
+    from sumo_lpv.config import ConfigError, load_scenario
+    from sumo_lpv.control.registry import NAMES
+    from sumo_lpv.plant_io import Robustness
 
-    controller = LPVCascade()
-    params = controller.params
-    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(params))
-    log = simulate(controller, trajectory, params)
-    metrics = tracking_metrics(log, controller.saturation_count,
-                               controller.scheduling_clamped_count)
+    robustness, seed, name = Robustness(), 1, "lpv"
+    if args.target:
+        try:
+            scenario = load_scenario(Path(args.target))
+        except ConfigError as exc:
+            raise UsageError(str(exc)) from None
+        robustness, seed, name = scenario.robustness, scenario.seed, scenario.controller
+    name = args.controller or name
+    plant_controllers = [n for n in NAMES if n != "sumo"]
+    if name not in plant_controllers:
+        raise UsageError(f"option --controller: expected a plant controller "
+                         f"({', '.join(plant_controllers)}), got {name!r}")
+    run = drive_circuit(name, robustness, seed)
+    metrics = run.metrics
     if args.csv:
-        write_log_csv(log, Path(args.csv))
+        write_log_csv(run.log, Path(args.csv))
     if args.json:
         print(json.dumps(dataclasses.asdict(metrics)))
     else:
-        print(f"paper circuit, {trajectory.path.length:.0f} m in {trajectory.duration:.1f} s "
-              f"(no traffic, LPV cascade on the nonlinear plant)")
+        print(f"paper circuit, {run.length_m:.0f} m in {run.duration_s:.1f} s "
+              f"(no traffic, {name} on the nonlinear plant)")
         print(f"  RMSE speed {metrics.rmse_speed_mps:.4f} m/s (paper 0.045), yaw rate "
               f"{metrics.rmse_yaw_rate_radps:.4f} rad/s (paper 0.0077), lateral "
               f"{metrics.rmse_lat_m:.4f} m (paper 0.0177 / 0.05)")
         print(f"  max |error| speed {metrics.max_abs_speed_err_mps:.3f} m/s, yaw rate "
               f"{metrics.max_abs_yaw_rate_err_radps:.3f} rad/s, lateral "
               f"{metrics.max_abs_lat_m:.3f} m, longitudinal {metrics.max_abs_long_m:.3f} m")
-        print(f"  saturated steps {metrics.saturated_steps}, scheduling clamped "
+        print(f"  lateral jerk RMS {metrics.rms_lat_jerk_mps3:.3f} m/s^3; saturated steps "
+              f"{metrics.saturated_steps}, scheduling clamped "
               f"{metrics.scheduling_clamped_steps} of {metrics.steps}")
     return 0
 
@@ -343,6 +351,11 @@ def build_parser() -> argparse.ArgumentParser:
     syn.add_argument("--save", metavar="PATH", help="also write the full design file")
     syn.set_defaults(func=cmd_synthesize)
     circ = sub.add_parser("circuit", help="track the paper-like circuit without SUMO")
+    circ.add_argument("target", nargs="?",
+                      help="a scenario (network folder or .toml): its controller, seed and "
+                           "[plant], [sensors], [actuators] tables apply")
+    circ.add_argument("--controller", help="a plant controller (default lpv or the "
+                                           "scenario's)")
     circ.add_argument("--json", action="store_true", help="print the metrics as JSON")
     circ.add_argument("--csv", metavar="PATH", help="write the 0.01 s log as CSV")
     circ.set_defaults(func=cmd_circuit)

@@ -3,7 +3,8 @@
 Every bad value becomes a ``ConfigError`` whose message names the file, the key and what
 was expected; the CLI prints it as one line and exits with code 2. Units are SI (m, s,
 m/s); ``density`` is vehicles inserted per hour per km of lane (randomTrips'
-``--insertion-density``).
+``--insertion-density``). The tables [plant], [sensors] and [actuators] describe the true
+vehicle, its sensors and actuators (``plant_io.Robustness``).
 """
 
 from __future__ import annotations
@@ -13,12 +14,15 @@ import math
 import tomllib
 import types
 import typing
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from sumo_lpv.control.registry import NAMES as CONTROLLERS
 from sumo_lpv.errors import ConfigError
+from sumo_lpv.plant_io import Robustness
+from sumo_lpv.vehicle.disturbances import ActuatorLimits, PlantScale, SensorNoise
 
 LOG_RATES = ("outer", "inner")
 MAX_DENSITY = 1000.0  # vehicles / h / km of lane: a lane carries ~2000 vehicles / h
@@ -88,6 +92,14 @@ class Scenario:
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     sumo: SumoConfig = field(default_factory=SumoConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    plant: PlantScale = field(default_factory=PlantScale)
+    sensors: SensorNoise = field(default_factory=SensorNoise)
+    actuators: ActuatorLimits = field(default_factory=ActuatorLimits)
+
+    @property
+    def robustness(self) -> Robustness:
+        """The true plant, sensors and actuators (``plant_io``)."""
+        return Robustness(self.plant, self.sensors, self.actuators)
 
     @property
     def run_name(self) -> str:
@@ -96,7 +108,8 @@ class Scenario:
 
 
 _TABLES = {"ego": EgoConfig, "planner": PlannerConfig, "sumo": SumoConfig,
-           "output": OutputConfig}
+           "output": OutputConfig, "plant": PlantScale, "sensors": SensorNoise,
+           "actuators": ActuatorLimits}
 _FIELD_TO_TOML = {"origin": "from", "destination": "to"}
 
 
@@ -186,11 +199,31 @@ def _validate(s: Scenario, source: str) -> None:
     need(s.sumo.collision_action in ("warn", "none", "teleport", "remove"),
          "sumo.collision_action", "warn, none, teleport or remove", s.sumo.collision_action)
     need(s.output.log_rate in LOG_RATES, "output.log_rate", "outer or inner", s.output.log_rate)
+    _validate_robustness(s, need)
     need(s.network.is_file(), "network", "an existing .net.xml file", str(s.network))
     for route in s.routes:
         need(route.is_file(), "routes", "existing route files", str(route))
     need(s.sumocfg is None or s.sumocfg.is_file(), "sumocfg", "an existing .sumocfg file",
          str(s.sumocfg))
+
+
+MAX_DELAY_S = 1.0
+"""The longest actuator delay a scenario may ask for, s."""
+
+
+def _validate_robustness(s: Scenario, need: Callable[[bool, str, str, Any], None]) -> None:
+    for f in dataclasses.fields(PlantScale):
+        value = getattr(s.plant, f.name)
+        need(value > 0, f"plant.{f.name}", "> 0 (a scale factor)", value)
+    for f in dataclasses.fields(SensorNoise):
+        value = getattr(s.sensors, f.name)
+        need(value >= 0, f"sensors.{f.name}", ">= 0 (a standard deviation)", value)
+    for name in ("steer_delay_s", "force_delay_s"):
+        value = getattr(s.actuators, name)
+        need(0 <= value <= MAX_DELAY_S, f"actuators.{name}", f"in [0, {MAX_DELAY_S}] s",
+             value)
+    rate = s.actuators.steer_rate_max_radps
+    need(rate is None or rate > 0, "actuators.steer_rate_max_radps", "> 0 (rad/s)", rate)
 
 
 def scenario_from_dict(data: dict, source: str, base: Path) -> Scenario:
@@ -307,7 +340,8 @@ def scenario_to_dict(s: Scenario) -> dict:
         for f in dataclasses.fields(obj):
             value = getattr(obj, f.name)
             key = _FIELD_TO_TOML.get(f.name, f.name)
-            out[key] = list(value) if isinstance(value, tuple) else value
+            if value is not None:  # TOML has no null: an absent key is the default
+                out[key] = list(value) if isinstance(value, tuple) else value
         return out
 
     data = {

@@ -19,6 +19,7 @@ from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
 from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
+from sumo_lpv.plant_io import Robustness, plant_io, reset_io
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
@@ -119,10 +120,15 @@ class EgoDriver(Ego):
 
     def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  controller: Controller, params: VehicleParams, planner: PlannerConfig,
-                 body: BodyGeometry | None = None, log_inner: bool = False) -> None:
+                 body: BodyGeometry | None = None, log_inner: bool = False,
+                 robustness: Robustness | None = None, seed: int = 1) -> None:
+        """``robustness``: the true plant, its sensors and actuators (default: the model,
+        exact and immediate); ``seed`` seeds the sensor noise."""
         super().__init__(backend, vehicle_id, path, params, planner, body)
         self.controller = controller
         self.log_inner = log_inner
+        self.robustness = robustness or Robustness()
+        self.seed = seed
         self._change_side = 0
 
     def start(self, dt: float) -> tuple[LocalPlanner, BicyclePlant, InnerLoop]:
@@ -133,11 +139,14 @@ class EgoDriver(Ego):
         x, y, _, _ = self.backend.pose(self.vehicle_id)
         self.s = self.path.project(x, y, 0.0, window=50.0)
         px, py, heading, _, _ = self.path.path.at(self.s)
-        self.plant = BicyclePlant(self.params, VehicleState(px, py, heading, 0.0, 0.0, 0.0))
-        self.controller.reset(self.plant.state)
-        self.planner = self._new_planner(self.controller.sample_time_s)
-        steps = round(dt / self.controller.sample_time_s)
-        self.inner = InnerLoop(self.planner, self.controller, self.plant, steps)
+        start = VehicleState(px, py, heading, 0.0, 0.0, 0.0)
+        self.plant = BicyclePlant(self.robustness.plant.apply(self.params), start)
+        self.controller.reset(start)
+        h = self.controller.sample_time_s
+        io = plant_io(self.robustness, self.params, h)
+        reset_io(io, start, self.seed)
+        self.planner = self._new_planner(h)
+        self.inner = InnerLoop(self.planner, self.controller, self.plant, round(dt / h), io)
         return self.planner, self.plant, self.inner
 
     def step(self, sim_time: float, dt: float) -> StepRecord:

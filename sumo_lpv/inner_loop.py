@@ -23,14 +23,15 @@ from sumo_lpv.jit import bind
 from sumo_lpv.planning.local_planner import LocalPlanner, reference_car_step
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
-from sumo_lpv.vehicle.model import BicyclePlant, PlantConstants, VehicleState, rk4_step
+from sumo_lpv.plant_io import PlantIO, Robustness, apply_commands, plant_io, sense
+from sumo_lpv.vehicle.model import BicyclePlant, PlantConstants, rk4_step
 
 
 class CascadeLoop(NamedTuple):
     """What ``drive_cascade`` reads and updates: the plant (state ``x``, its constants and
     RK4 substeps), the reference car and its target on the path (grid ``s_grid`` [m],
-    ``table``), the slip model and speed limits, the cascade's ``parts``, the inner sample
-    time ``dt`` [s] and the ``log``."""
+    ``table``), the slip model and speed limits, the cascade's ``parts``, sensors and
+    actuators ``io``, the inner sample time ``dt`` [s] and the ``log``."""
 
     x: np.ndarray
     plant: PlantConstants
@@ -42,6 +43,7 @@ class CascadeLoop(NamedTuple):
     slip: SteadySlip
     limits: SpeedLimits
     parts: CascadeParts
+    io: PlantIO
     dt: float
     log: np.ndarray
 
@@ -49,15 +51,16 @@ class CascadeLoop(NamedTuple):
 @njit(cache=True)
 def drive_cascade(loop, steps):
     """``steps`` inner samples of ``loop.dt`` s: reference car (``reference_car_step``),
-    cascade (``cascade_step``) and plant (``rk4_step``); returns the distance driven, m."""
+    cascade (``cascade_step``) between sensors and actuators (``plant_io``) and plant
+    (``rk4_step``); returns the distance driven, m."""
     x, plant, substeps, car, target = loop.x, loop.plant, loop.substeps, loop.car, loop.target
     s_grid, table, slip, limits = loop.s_grid, loop.table, loop.slip, loop.limits
-    parts, dt, log = loop.parts, loop.dt, loop.log
+    parts, io, dt, log = loop.parts, loop.io, loop.dt, loop.log
     distance = 0.0
     for k in range(steps):
         ref = reference_car_step(car, target, s_grid, table, slip, limits, dt)
-        state = VehicleState(x[0], x[1], x[2], x[3], x[4], x[5])
-        force, steer = cascade_step(parts, state, ref)
+        force, steer = cascade_step(parts, sense(io, x), ref)
+        force, steer = apply_commands(io, force, steer, plant)
         x_e, y_e, yaw_e = pose_errors(x[0], x[1], x[2], ref.x, ref.y, ref.yaw)
         row = log[k]
         row[0], row[1], row[2], row[3], row[4], row[5] = x[0], x[1], x[2], x[3], x[4], x[5]
@@ -74,18 +77,20 @@ class InnerLoop:
     """``planner``'s reference car, ``controller`` and ``plant``, advanced together."""
 
     def __init__(self, planner: LocalPlanner, controller: Controller,
-                 plant: BicyclePlant, steps: int) -> None:
-        """``steps``: the most inner samples one ``run`` takes."""
+                 plant: BicyclePlant, steps: int, io: PlantIO | None = None) -> None:
+        """``steps``: the most inner samples one ``run`` takes; ``io``: the sensors and
+        actuators between them (default exact and immediate)."""
         self.planner = planner
         self.controller = controller
         self.plant = plant
+        self.io = io or plant_io(Robustness(), controller.params, controller.sample_time_s)
         self.log = np.empty((steps, len(TRACKING_COLUMNS)))
         self._compiled: Callable[[int], float] | None = None
         if isinstance(controller, LPVCascade):
             path = planner.path.path
             loop = CascadeLoop(plant.x, plant.constants, plant.substeps, planner.car,
                                planner.target, path.s, path.table, planner.slip,
-                               planner.limits.speed, controller.parts,
+                               planner.limits.speed, controller.parts, self.io,
                                controller.sample_time_s, self.log)
             self._compiled = bind(drive_cascade, loop, per_call=(0,))
 
@@ -95,12 +100,13 @@ class InnerLoop:
         if self._compiled is not None:
             return self._compiled(steps)
         planner, controller, plant, log = self.planner, self.controller, self.plant, self.log
-        dt = controller.sample_time_s
+        dt, io = controller.sample_time_s, self.io
         distance = 0.0
         for k in range(steps):
             ref = planner.step()
             state = plant.state
-            force, steer = controller.step(state, ref)
+            force, steer = controller.step(sense(io, plant.x), ref)
+            force, steer = apply_commands(io, force, steer, plant.constants)
             log[k] = (*state, force, steer, ref.x, ref.y, ref.yaw, ref.speed, ref.yaw_rate,
                       *body_frame_errors(state.x, state.y, state.yaw, ref))
             after = plant.step(force, steer, dt)

@@ -196,7 +196,8 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
 
     design = load_design()
     params, body = design.settings.vehicle, BodyGeometry()
-    controller = None if scenario.controller == "sumo" else make_controller(scenario.controller)
+    controller = None if scenario.controller == "sumo" else \
+        make_controller(scenario.controller, scenario.robustness.delays_s)
     path = reference_path(net, route, params, scenario.planner)
     routes = list(scenario.routes)
     if scenario.sumocfg is None:
@@ -212,7 +213,8 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
                             design.settings.dynamic.sample_time_s, body)
     else:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
-                        log_inner=scenario.output.log_rate == "inner")
+                        log_inner=scenario.output.log_rate == "inner",
+                        robustness=scenario.robustness, seed=scenario.seed)
     args = sumo_args(scenario, routes, links) + ssm_options(ego_id, out_dir / SSM_OUTPUT)
     return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body)
 

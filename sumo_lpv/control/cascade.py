@@ -17,7 +17,6 @@ from sumo_lpv.lpv.design import Design, load_design, paper_design, sample_time_r
 from sumo_lpv.planning.path import ArcPath
 from sumo_lpv.vehicle.model import VehicleState, derivative
 
-
 MAX_EXCESS_SLIP = 0.05
 """rad: the largest sideslip beyond the model's that the yaw is corrected for (a plant with
 half the cornering stiffness and 1.5 times the mass has 0.035 rad at 1.5 m/s^2)."""

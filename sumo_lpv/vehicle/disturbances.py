@@ -5,8 +5,8 @@
 - ``SensorNoise``: zero-mean Gaussian noise on the measured position [m], yaw [rad],
   speed [m/s] and yaw rate [rad/s]. Sideslip is not measured: with noise on, the
   controllers see a state estimate (``sumo_lpv.control.estimator``) instead.
-- ``ActuatorModel``: pure delays on rear force and steering [s] and a steering rate limit
-  [rad/s]; compiled (``actuate``) so that the compiled inner loop runs it.
+- ``ActuatorLimits``: pure delays on rear force and steering [s] and a steering rate limit
+  [rad/s]; compiled (``ActuatorModel``, ``actuate``) so that the compiled inner loop runs it.
 
 Noise draws come from numba's generator, seeded with ``seed_noise(seed)`` once per run:
 the same seed gives the same noise and so the same trajectory.
@@ -22,7 +22,6 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from sumo_lpv.vehicle.model import VehicleState
 from sumo_lpv.vehicle.params import VehicleParams
 
 
@@ -95,19 +94,10 @@ class ActuatorLimits:
     force_delay_s: float = 0.0
     steer_rate_max_radps: float | None = None
 
-    @property
-    def active(self) -> bool:
-        return bool(self.steer_delay_s or self.force_delay_s
-                    or self.steer_rate_max_radps is not None)
-
-    def samples(self, delay_s: float, sample_time_s: float) -> int:
-        """A delay in whole samples (rounded)."""
-        return round(delay_s / sample_time_s)
-
     def model(self, sample_time_s: float) -> ActuatorModel:
         """The compiled form at the inner sample time (delays rounded to whole samples)."""
-        n_force = self.samples(self.force_delay_s, sample_time_s)
-        n_steer = self.samples(self.steer_delay_s, sample_time_s)
+        n_force = round(self.force_delay_s / sample_time_s)
+        n_steer = round(self.steer_delay_s / sample_time_s)
         rate = self.steer_rate_max_radps
         return ActuatorModel(np.zeros(max(n_force, 1)), np.zeros(max(n_steer, 1)), n_force,
                              n_steer, math.inf if rate is None else rate * sample_time_s,
@@ -149,7 +139,7 @@ def actuate(act, force, steer):
     return force, steer
 
 
-def reset_actuators(act: ActuatorModel, state: VehicleState | None = None) -> None:
+def reset_actuators(act: ActuatorModel) -> None:
     """Empty the queues (zero commands in flight) and the rate limiter."""
     act.force_queue[:] = 0.0
     act.steer_queue[:] = 0.0
