@@ -65,6 +65,7 @@ class TwoLegs:
     def __init__(self, first: Trajectory, second: Trajectory) -> None:
         self.first, self.second = first, second
         self.duration = first.duration + second.duration
+        self.path = first.path  # what follow() gets; the cascade steers from references
 
     def reference(self, t: float):
         if t < self.first.duration:
