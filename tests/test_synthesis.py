@@ -11,6 +11,8 @@ import pytest
 from sumo_lpv.cli import main
 from sumo_lpv.lpv import models
 from sumo_lpv.lpv.design import (
+    PAPER_DESIGN,
+    PAPER_SETTINGS,
     SHIPPED_DESIGN,
     Design,
     DesignSettings,
@@ -18,6 +20,7 @@ from sumo_lpv.lpv.design import (
     LoopDesign,
     kinematic_vertex_As,
     load_design,
+    synthesize_design,
     verify_design,
 )
 from sumo_lpv.lpv.paper_gains import DYNAMIC_TABLE, KINEMATIC_TABLE, vertex_gains
@@ -161,7 +164,7 @@ def test_synthesize_json_prints_one_object(capsys):
     assert k["sample_time_s"] == 0.1 and d["sample_time_s"] == 0.01
     assert d["scheduling"] == ["v", "sigma"] and np.array(d["gains"]).shape == (4, 2, 6)
     assert d["state"] == ["v", "alpha", "omega", "F_xR", "delta", "i_p"]
-    assert d["sigma_offset"] == pytest.approx(0.5236, abs=1e-4) and d["filter_gain"] == 10.0
+    assert d["sigma_offset"] == pytest.approx(0.5236, abs=1e-4) and d["filter_gain"] == 50.0
     assert data["verification"]["dynamic"]["passed"] is True
 
 
@@ -179,3 +182,19 @@ def test_interior_scheduling_points_can_be_added_as_constraints():
     Acl = models.kinematic_A(*point) + models.KINEMATIC_B @ K
     H = Acl @ result.P + result.P @ Acl.T + 2 * 0.1 * result.P
     assert np.linalg.eigvalsh(H).max() <= 1e-6 * np.linalg.eigvalsh(result.P).max()
+
+
+@pytest.mark.slow
+def test_shipped_paper_design_is_current_and_verifies():
+    """``lpv-paper``'s design (filter gain 10) as for the default one: it is what its
+    settings give, verified again, with the objectives of a fresh synthesis."""
+    shipped = Design.load(PAPER_DESIGN)
+    assert shipped.settings.key() == PAPER_SETTINGS.key()
+    assert shipped.settings.dynamic.filter_gain == 10.0
+    rerun = verify_design(shipped.settings, shipped.kinematic, shipped.dynamic)
+    assert all(r.passed for r in rerun.values())
+    fresh = synthesize_design(PAPER_SETTINGS)
+    assert fresh.passed
+    for name in ("kinematic", "dynamic"):
+        assert getattr(shipped, name).objective_value == pytest.approx(
+            getattr(fresh, name).objective_value, rel=OBJECTIVE_RTOL), name

@@ -32,7 +32,7 @@ class CascadeParts(NamedTuple):
     smooth_blend: float  # per-sample gain of the feedback smoothing (1: held, the paper's)
     slip_lag: float  # s, lag of the reference's sideslip (0: as planned)
     predictor: DelayPredictor
-    memory: np.ndarray  # (9,): see MEMORY
+    memory: np.ndarray  # (11,): see MEMORY
 
 
 MEMORY = ("inner calls", "K_C x_C v [m/s]", "K_C x_C omega [rad/s]", "theta_e [rad]",
@@ -67,7 +67,7 @@ def smoothed_reference(parts, ref):
 @njit(cache=True)
 def _advance_model_slip(parts, state):
     """One Euler step of the model's sideslip alpha_m (memory[9]) driven by the measured
-    speed and yaw rate and the commands acting now; alpha_m = alpha below v_min."""
+    speed and yaw rate and the latest commands to act; alpha_m = alpha below v_min."""
     m = parts.memory
     if state.speed < parts.dynamic.v_min:
         m[9] = state.slip
@@ -84,8 +84,13 @@ def _advance_model_slip(parts, state):
 @njit(cache=True)
 def _outer(parts, state, ref):
     """Kinematic feedback, with the yaw offset by the low-passed sideslip the model does not
-    expect (``excess``): the car then points where its true sideslip carries it along the
-    path (the reference yaw assumed the model's sideslip)."""
+    expect (``excess``): the measured sideslip minus the one the model's own sideslip
+    equation gives for the measured speed, yaw rate and steering (``_advance_model_slip``).
+    The reference yaw assumed the model's tyres; with other tyres (a wet road) the car then
+    still points where its true sideslip carries it along the path. On the model itself the
+    excess is nil, whatever the reference: the comparison with the reference's own sideslip
+    instead would act on every mismatch of a SUMO path's curvature and heading too (it
+    doubled the lateral RMSE of the default run)."""
     m = parts.memory
     if parts.slip_blend > 0.0:
         excess = 0.0
@@ -127,16 +132,17 @@ class Refinements:
 
     - ``low_speed_force``: the resistance the linear model misses below v_min
       (``sumo_lpv.control.dynamic``).
-    - ``slip_time_constant_s``: the yaw is offset by the low-passed excess of the sideslip
-      over the model's steady-state one, so that a plant with other tyres still drives
+    - ``slip_time_constant_s``: the yaw is offset by the low-passed excess of the measured
+      sideslip over the model's (``_outer``), so that a plant with other tyres still drives
       along the path (None: off).
     - ``smoothing_time_constant_s``: the pose feedback K_C x_C, which changes every 0.1 s,
-      reaches the inner loop through a first-order low-pass instead of as a staircase,
-      which halves the lateral jerk (None: held, the paper's zero-order hold).
+      reaches the inner loop through a first-order low-pass instead of as a staircase
+      (None: held, the paper's zero-order hold).
     - ``delay_prediction``: the inner loop acts on the state predicted over the known
       actuator delays (``sumo_lpv.control.delay``).
     - ``slip_lag_s``: the reference's sideslip follows the planned one with this lag, so
       that the yaw-rate reference has no steps (``smoothed_reference``; None: as planned).
+      This takes the lateral jerk on the circuit from 1.9 to 0.5 m/s^3.
     """
 
     low_speed_force: bool = True
