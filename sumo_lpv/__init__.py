@@ -5,7 +5,11 @@ The control core (``vehicle``, ``lpv``, ``control``, ``planning``) never imports
 counter-clockwise from the world x axis.
 """
 
+from sumo_lpv.compile_cache import use_source_keyed_cache
+
 __version__ = "0.1.0"
+
+use_source_keyed_cache()
 
 
 def attach(api, vehicle_id, planner=None, controller=None, net_file=None):
