@@ -72,3 +72,72 @@ def grid3(folder: Path) -> Path:
                  "--default-junction-type", "traffic_light", "--no-turnarounds", "true",
                  "--tls.cycle.time", "60", "-o", "grid3.net.xml", cwd=folder)
     return folder / "grid3.net.xml"
+
+
+def _netconvert(folder: Path, name: str, nodes: str, edges: str, *options: str) -> Path:
+    """netconvert plain XML given as text (the <node>/<edge> elements) into name.net.xml."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / f"{name}.nod.xml").write_text(f"<nodes>\n{nodes}\n</nodes>\n")
+    (folder / f"{name}.edg.xml").write_text(f"<edges>\n{edges}\n</edges>\n")
+    binaries.run("netconvert", "--node-files", f"{name}.nod.xml", "--edge-files",
+                 f"{name}.edg.xml", "--offset.disable-normalization", "true", *options,
+                 "-o", f"{name}.net.xml", cwd=folder)
+    return folder / f"{name}.net.xml"
+
+
+def bus_lanes(folder: Path) -> Path:
+    """A->B on two lanes, lane 0 a bus lane; B->C a bus-only shortcut; cars go round by
+    B->D->C (longer); C->E onwards. No turnarounds."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 200, 0), ("C", 400, 0), ("D", 300, 120),
+                       ("E", 600, 0)))
+    edges = (
+        '<edge id="AB" from="A" to="B" numLanes="2" speed="13.89">'
+        '<lane index="0" allow="bus"/></edge>\n'
+        '<edge id="BC" from="B" to="C" numLanes="1" speed="13.89" allow="bus"/>\n'
+        '<edge id="BD" from="B" to="D" numLanes="1" speed="13.89"/>\n'
+        '<edge id="DC" from="D" to="C" numLanes="1" speed="13.89"/>\n'
+        '<edge id="CE" from="C" to="E" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "bus_lanes", nodes, edges, "--no-turnarounds", "true")
+
+
+def dead_end(folder: Path, lanes: int) -> Path:
+    """A 150 m two-way road A<->B with ``lanes`` lanes each way, B a dead end: the only
+    way on from AB is the turnaround at B onto BA."""
+    nodes = '<node id="A" x="0" y="0" type="priority"/>\n<node id="B" x="150" y="0" ' \
+            'type="dead_end"/>'
+    edges = (f'<edge id="AB" from="A" to="B" numLanes="{lanes}" speed="13.89"/>\n'
+             f'<edge id="BA" from="B" to="A" numLanes="{lanes}" speed="13.89"/>')
+    return _netconvert(folder, f"dead_end{lanes}", nodes, edges)
+
+
+def sharp_corner(folder: Path) -> Path:
+    """One-lane roads A->B->C with a 90 deg right corner at B of 2 m kerb radius."""
+    nodes = '<node id="A" x="0" y="0" type="priority"/>\n' \
+            '<node id="B" x="120" y="0" type="priority" radius="2"/>\n' \
+            '<node id="C" x="120" y="-120" type="priority"/>'
+    edges = ('<edge id="AB" from="A" to="B" numLanes="1" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "sharp_corner", nodes, edges, "--no-turnarounds", "true")
+
+
+def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
+    """A->B->C->D on one lane; signals at B (always green) and, ``gap`` m later, at C (red
+    for ``red_s`` s first, then green)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "two_signals.tll.xml").write_text(
+        '<tlLogics>\n<tlLogic id="B" type="static" programID="p" offset="0">\n'
+        '  <phase duration="1000" state="G"/>\n</tlLogic>\n'
+        '<tlLogic id="C" type="static" programID="p" offset="0">\n'
+        f'  <phase duration="{red_s}" state="r"/>\n  <phase duration="1000" state="G"/>\n'
+        '</tlLogic>\n</tlLogics>\n')
+    nodes = '<node id="A" x="0" y="0" type="priority"/>\n' \
+            '<node id="B" x="150" y="0" type="traffic_light"/>\n' \
+            f'<node id="C" x="{150 + gap}" y="0" type="traffic_light"/>\n' \
+            f'<node id="D" x="{300 + gap}" y="0" type="priority"/>'
+    edges = ('<edge id="AB" from="A" to="B" numLanes="1" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="1" speed="13.89"/>\n'
+             '<edge id="CD" from="C" to="D" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "two_signals", nodes, edges, "--no-turnarounds", "true",
+                       "--tllogic-files", "two_signals.tll.xml", "--junctions.corner-detail",
+                       "0", "--no-internal-links", "false")

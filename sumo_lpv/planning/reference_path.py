@@ -17,6 +17,12 @@ from scipy.ndimage import gaussian_filter1d
 
 from sumo_lpv.planning.path import ArcPath
 
+# where the line is sharper than the steering allows, it is smoothed more, in small steps
+# (the window grows by SHARP_GROWTH a pass) so that it ends close to the limit rather than
+# far below it: every extra metre of window cuts the corner further
+SHARP_PASSES = 30
+SHARP_GROWTH = 1.1
+
 
 class StopLine(NamedTuple):
     """Where the path meets a traffic signal: arc length [m], signal ID and link index."""
@@ -56,11 +62,11 @@ class ReferencePath:
         # keep the ends where they are: blend the smoothing in over 2 sigma from each end
         ramp = np.clip(np.minimum(s, s[-1] - s) / (2 * smoothing), 0.0, 1.0)
         xs, ys, heading, curvature = _smooth(x, y, s, sigma, ramp)
-        for _ in range(8):
+        for _ in range(SHARP_PASSES):
             sharp = np.abs(curvature) > max_curvature
             if not sharp.any():
                 break
-            sigma *= 1.5
+            sigma *= SHARP_GROWTH
             weight = np.clip(gaussian_filter1d(sharp.astype(float), sigma) * 4.0, 0.0, 1.0)
             xw, yw, _, _ = _smooth(x, y, s, sigma, ramp)
             x, y = weight * xw + (1 - weight) * xs, weight * yw + (1 - weight) * ys
@@ -86,6 +92,18 @@ class ReferencePath:
         """The first stop line beyond arc length ``s``, if any."""
         i = bisect.bisect_right(self._stop_s, s)
         return self.stop_lines[i] if i < len(self.stop_lines) else None
+
+    def sharpest(self) -> tuple[float, float]:
+        """(arc length [m], |curvature| [1/m]) of the sharpest point of the path."""
+        i = int(np.argmax(np.abs(self.path.curvature)))
+        return float(self.path.s[i]), float(abs(self.path.curvature[i]))
+
+    def stop_lines_within(self, s: float, distance: float) -> list[StopLine]:
+        """The stop lines beyond arc length ``s`` and no more than ``distance`` m after it,
+        nearest first."""
+        lo = bisect.bisect_right(self._stop_s, s)
+        hi = bisect.bisect_right(self._stop_s, s + distance)
+        return self.stop_lines[lo:hi]
 
     def label(self, s: float) -> tuple[str, int]:
         """(edge ID, lane index) at arc length ``s``."""

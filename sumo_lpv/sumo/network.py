@@ -1,4 +1,10 @@
-"""Reading SUMO networks (sumolib): route checks, lane choice and the route's centre-line.
+"""Reading SUMO networks (sumolib): route checks, lane choice and the route's centre-line,
+for the ego's vehicle class.
+
+Routes, lanes and connections are those the ego's SUMO vehicle class (``passenger`` unless
+the scenario says otherwise) may use: a bus lane, a footway or a tram track is never on
+its route or its lane plan. Routes found here avoid turnarounds (connection direction
+``t``) wherever another way exists.
 
 The centre-line runs through the lanes and the internal junction lanes of the route. Lanes
 are chosen backwards so that consecutive connections share a lane; where the route needs
@@ -11,9 +17,10 @@ its own path.
 
 from __future__ import annotations
 
+import heapq
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -23,6 +30,7 @@ import numpy as np
 from sumo_lpv.errors import NetworkError, RouteError
 
 LANE_CHANGE_LENGTH = 40.0  # m
+DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 
 
 @cache
@@ -54,82 +62,170 @@ class Centerline:
     lights: tuple[tuple[str, int], ...]  # (traffic-light ID, link index) per signal passed
 
 
-def check_route(net, edges: list[str]) -> None:
-    """RouteError unless every edge exists and each leads to the next."""
+def allowed_lanes(edge, vclass: str) -> list[int]:
+    """Indices of the lanes of ``edge`` that vehicles of class ``vclass`` may use."""
+    return [lane.getIndex() for lane in edge.getLanes() if lane.allows(vclass)]
+
+
+def _connections(net, a: str, b: str, vclass: str):
+    """The connections from edge ``a`` to edge ``b`` that ``vclass`` may use (lanes too)."""
+    return net.getEdge(a).getAllowedOutgoing(vclass).get(net.getEdge(b), [])
+
+
+def _edge_exists(net, edge: str) -> None:
+    if not net.hasEdge(edge):
+        raise RouteError(f"edge '{edge}' is not in the network")
+
+
+def check_route(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> None:
+    """RouteError unless every edge exists and allows ``vclass`` and each leads to the next
+    by a connection ``vclass`` may use."""
     if not edges:
         raise RouteError("the route is empty")
     for edge in edges:
-        if not net.hasEdge(edge):
-            raise RouteError(f"edge '{edge}' is not in the network")
+        _edge_exists(net, edge)
+        if not net.getEdge(edge).allows(vclass):
+            raise RouteError(f"edge '{edge}' has no lane that vehicle class '{vclass}' may "
+                             f"use ({_permissions(net.getEdge(edge))})")
     for a, b in itertools.pairwise(edges):
         if net.getEdge(b) not in net.getEdge(a).getOutgoing():
             raise RouteError(f"edge '{a}' does not lead to '{b}' (route not connected)")
+        if not _connections(net, a, b, vclass):
+            raise RouteError(f"edge '{a}' leads to '{b}' by no connection that vehicle class "
+                             f"'{vclass}' may use")
 
 
-def shortest_route(net, origin: str, destination: str) -> list[str]:
+def _permissions(edge) -> str:
+    allowed = sorted({c for lane in edge.getLanes() for c in lane.getPermissions()})
+    return "allows " + (", ".join(allowed) if allowed else "nothing")
+
+
+def _search(net, origin, goal, vclass: str, turnarounds: bool) -> list[str]:
+    """Shortest path (by edge length, Dijkstra) from edge ``origin`` to ``goal`` over
+    connections ``vclass`` may use; without turnarounds (direction 't') unless asked."""
+    best = {origin: origin.getLength()}
+    previous = {}
+    heap = [(origin.getLength(), origin.getID(), origin)]
+    while heap:
+        cost, _, edge = heapq.heappop(heap)
+        if edge is goal:
+            path = [edge]
+            while path[-1] is not origin:
+                path.append(previous[path[-1]])
+            return [e.getID() for e in reversed(path)]
+        if cost > best[edge]:
+            continue
+        for nxt, conns in edge.getAllowedOutgoing(vclass).items():
+            if not turnarounds and all(c.getDirection() == "t" for c in conns):
+                continue
+            total = cost + nxt.getLength()
+            if total < best.get(nxt, math.inf):
+                best[nxt], previous[nxt] = total, edge
+                heapq.heappush(heap, (total, nxt.getID(), nxt))
+    return []
+
+
+def shortest_route(net, origin: str, destination: str,
+                   vclass: str = DEFAULT_VCLASS) -> list[str]:
+    """The shortest route for ``vclass``, avoiding turnarounds where another way exists."""
     for edge in (origin, destination):
-        if not net.hasEdge(edge):
-            raise RouteError(f"edge '{edge}' is not in the network")
-    path, _ = net.getShortestPath(net.getEdge(origin), net.getEdge(destination))
-    if not path:
-        raise RouteError(f"no route from '{origin}' to '{destination}'")
-    return [e.getID() for e in path]
+        _edge_exists(net, edge)
+        check_route(net, [edge], vclass)
+    a, b = net.getEdge(origin), net.getEdge(destination)
+    route = _search(net, a, b, vclass, False) or _search(net, a, b, vclass, True)
+    if not route:
+        raise RouteError(f"no route from '{origin}' to '{destination}' for vehicle class "
+                         f"'{vclass}'")
+    return route
 
 
 def random_route(net, rng: np.random.Generator, min_length: float,
+                 vclass: str = DEFAULT_VCLASS,
+                 drivable: Callable[[list[str]], bool] | None = None,
                  attempts: int = 200) -> list[str]:
-    """A route of at least ``min_length`` m between random edges, chosen by ``rng``."""
-    edges = sorted((e for e in net.getEdges(withInternal=False) if e.allows("passenger")),
+    """A route of at least ``min_length`` m between random edges ``vclass`` may use,
+    without turnarounds, and ``drivable`` when given; chosen by ``rng``."""
+    edges = sorted((e for e in net.getEdges(withInternal=False) if e.allows(vclass)),
                    key=lambda e: e.getID())
+    if len(edges) < 2:
+        raise RouteError(f"the network has fewer than two edges for vehicle class '{vclass}'")
     for _ in range(attempts):
         a, b = rng.choice(len(edges), size=2, replace=False)
-        path, _ = net.getShortestPath(edges[a], edges[b])
-        if path and sum(e.getLength() for e in path) >= min_length:
-            return [e.getID() for e in path]
-    raise RouteError(f"found no route of at least {min_length:.0f} m in {attempts} tries")
+        route = _search(net, edges[a], edges[b], vclass, False)
+        if (route and sum(net.getEdge(e).getLength() for e in route) >= min_length
+                and (drivable is None or drivable(route))):
+            return route
+    raise RouteError(f"found no drivable route of at least {min_length:.0f} m for vehicle "
+                     f"class '{vclass}' in {attempts} tries")
 
 
-def _connections(net, a: str, b: str):
-    return net.getEdge(a).getOutgoing().get(net.getEdge(b), [])
+def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tuple[int, int]]:
+    """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP)
+    over the lanes and connections ``vclass`` may use.
 
-
-def choose_lanes(net, edges: list[str]) -> list[tuple[int, int]]:
-    """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP).
-
-    The last edge is left by its rightmost-but-one lane when it has several (a lane that
-    the background traffic turning right does not need), else by lane 0.
+    The last edge is left by its rightmost-but-one allowed lane when it has several (a lane
+    that the background traffic turning right does not need), else by its allowed lane.
     """
     n = len(edges)
     lanes = [net.getEdge(e).getLaneNumber() for e in edges]
+    usable = [allowed_lanes(net.getEdge(e), vclass) for e in edges]
     inf = float("inf")
     # leave[k][i]: lane changes still needed when leaving edge k by lane i
     leave = [[inf] * lanes[k] for k in range(n)]
-    last = min(1, lanes[-1] - 1)
-    leave[-1] = [abs(i - last) * 1e-3 for i in range(lanes[-1])]
+    last = usable[-1][min(1, len(usable[-1]) - 1)]
+    leave[-1] = [abs(i - last) * 1e-3 if i in usable[-1] else inf for i in range(lanes[-1])]
     # enter[k][j]: changes needed when entering edge k on lane j (change on k, then leave)
     enter = [[inf] * lanes[k] for k in range(n)]
 
     def fill_enter(k):
-        for j in range(lanes[k]):
-            enter[k][j] = min(abs(j - i) + leave[k][i] for i in range(lanes[k]))
+        for j in usable[k]:
+            enter[k][j] = min(abs(j - i) + leave[k][i] for i in usable[k])
 
     fill_enter(n - 1)
+    links = [_lane_links(net, edges[k], edges[k + 1], usable[k], usable[k + 1], vclass)
+             for k in range(n - 1)]
     for k in range(n - 2, -1, -1):
-        for c in _connections(net, edges[k], edges[k + 1]):
-            i, j = c.getFromLane().getIndex(), c.getToLane().getIndex()
+        for i, j in links[k]:
             leave[k][i] = min(leave[k][i], enter[k + 1][j])
         fill_enter(k)
     chosen = []
-    entry = min(range(lanes[0]), key=lambda j: (enter[0][j], abs(j - last)))
+    entry = min(usable[0], key=lambda j: (enter[0][j], abs(j - last)))
     for k in range(n):
-        exit_lane = min(range(lanes[k]), key=lambda i: (abs(entry - i) + leave[k][i],
-                                                        abs(entry - i)))
+        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + leave[k][i],
+                                                  abs(entry - i)))
         chosen.append((entry, exit_lane))
         if k + 1 < n:
-            options = [c.getToLane().getIndex() for c in _connections(net, edges[k], edges[k + 1])
-                       if c.getFromLane().getIndex() == exit_lane]
+            options = [j for i, j in links[k] if i == exit_lane]
             entry = min(options, key=lambda j: (enter[k + 1][j], abs(j - exit_lane)))
     return chosen
+
+
+def _lane_links(net, a: str, b: str, lanes_a: list[int], lanes_b: list[int],
+                vclass: str) -> list[tuple[int, int]]:
+    """(lane of ``a``, lane of ``b``) pairs the ego may drive from ``a`` into ``b``: the
+    connections, except at a turnaround, which is driven from the outermost (rightmost)
+    allowed lane into the outermost one, using the whole width of the road."""
+    if is_turnaround(net, a, b, vclass):
+        return [(lanes_a[0], lanes_b[0])]
+    return [(c.getFromLane().getIndex(), c.getToLane().getIndex())
+            for c in _connections(net, a, b, vclass)]
+
+
+def path_offsets(net, edges: list[str], x: np.ndarray, y: np.ndarray,
+                 vclass: str = DEFAULT_VCLASS) -> np.ndarray:
+    """Distance [m] of each point (x, y) from the nearest centre-line of the road the route
+    gives it: the lanes of its edges that ``vclass`` may use and every internal lane of the
+    junctions it passes (the junction area a driver may use)."""
+    import shapely
+
+    lines = [lane.getShape() for e in edges for lane in net.getEdge(e).getLanes()
+             if lane.allows(vclass)]
+    nodes = {net.getEdge(e).getToNode().getID() for e in edges[:-1]}
+    for edge in net.getEdges(withInternal=True):
+        if edge.getFunction() == "internal" and edge.getID()[1:].rsplit("_", 1)[0] in nodes:
+            lines += [lane.getShape() for lane in edge.getLanes() if lane.allows(vclass)]
+    road = shapely.MultiLineString([line for line in lines if len(line) > 1])
+    return shapely.distance(road, shapely.points(np.asarray(x), np.asarray(y)))
 
 
 def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
@@ -158,10 +254,42 @@ def _lane_change(from_shape, to_shape, spacing: float) -> np.ndarray:
     return (1 - w)[:, None] * a + w[:, None] * b
 
 
-def route_centerline(net, edges: list[str], spacing: float = 0.5) -> Centerline:
-    """The centre-line of ``edges`` through lanes and internal lanes (see module doc)."""
-    check_route(net, edges)
-    lanes = choose_lanes(net, edges)
+def is_turnaround(net, a: str, b: str, vclass: str = DEFAULT_VCLASS) -> bool:
+    """Edge ``a`` leads to ``b`` only by turning around (connection direction 't')."""
+    conns = _connections(net, a, b, vclass)
+    return bool(conns) and all(c.getDirection() == "t" for c in conns)
+
+
+def _trim(pts: np.ndarray, start: float, end: float, spacing: float) -> np.ndarray:
+    """``pts`` (spaced ``spacing`` m) without their first ``start`` and last ``end`` metres
+    (at least two points are kept)."""
+    n = len(pts)
+    i = min(round(start / spacing), n - 2)
+    j = max(n - round(end / spacing), i + 2)
+    return pts[i:j]
+
+
+def _half_turn(tail: np.ndarray, target: np.ndarray, spacing: float) -> np.ndarray:
+    """A half circle from the last point of ``tail`` (its last two points give the heading)
+    to ``target``, turning towards the side ``target`` lies on; its diameter is the gap."""
+    start = tail[-1]
+    heading = tail[-1] - tail[-2]
+    centre = 0.5 * (start + target)
+    radius = 0.5 * math.dist(start, target)
+    side = 1.0 if heading[0] * (target - start)[1] - heading[1] * (target - start)[0] > 0 \
+        else -1.0
+    a0 = math.atan2(*(start - centre)[::-1])
+    n = max(3, math.ceil(math.pi * radius / spacing) + 1)
+    angles = a0 + side * np.linspace(0.0, math.pi, n)
+    return centre + radius * np.column_stack((np.cos(angles), np.sin(angles)))
+
+
+def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
+                     spacing: float = 0.5) -> Centerline:
+    """The centre-line of ``edges`` through the lanes and internal lanes ``vclass`` may use
+    (see module doc)."""
+    check_route(net, edges, vclass)
+    lanes = choose_lanes(net, edges, vclass)
     points: list[np.ndarray] = []
     speeds: list[np.ndarray] = []
     edge_ids: list[str] = []
@@ -180,25 +308,40 @@ def route_centerline(net, edges: list[str], spacing: float = 0.5) -> Centerline:
             signals.extend([signal] * len(pts))
 
     signal = -1  # the signal of the connection just taken, for the lanes behind its stop line
+    trim = 0.0  # m to leave out at the start of the next edge (after a turnaround)
 
     for k, edge_id in enumerate(edges):
         edge = net.getEdge(edge_id)
         entry, exit_lane = lanes[k]
         lane_in, lane_out = edge.getLane(entry), edge.getLane(exit_lane)
         if entry == exit_lane:
-            add(_resample(lane_in.getShape(), spacing), lane_in, signal)
+            pts = _resample(lane_in.getShape(), spacing)
         else:
-            add(_lane_change(lane_in.getShape(), lane_out.getShape(), spacing), lane_out, signal)
+            pts = _lane_change(lane_in.getShape(), lane_out.getShape(), spacing)
+        turn = k + 1 < len(edges) and is_turnaround(net, edge_id, edges[k + 1], vclass)
+        radius = 0.0
+        if turn:
+            start_next = net.getEdge(edges[k + 1]).getLane(lanes[k + 1][0]).getShape()[0]
+            radius = 0.5 * math.dist(pts[-1], start_next)
+        add(_trim(pts, trim, radius, spacing), lane_out, signal)
+        trim = radius
         if k + 1 == len(edges):
             break
-        entry_next = lanes[k + 1][0]
-        conn = next(c for c in _connections(net, edge_id, edges[k + 1])
-                    if c.getFromLane().getIndex() == exit_lane
-                    and c.getToLane().getIndex() == entry_next)
+        conns = _connections(net, edge_id, edges[k + 1], vclass)
+        conn = conns[0] if turn else next(
+            c for c in conns if c.getFromLane().getIndex() == exit_lane
+            and c.getToLane().getIndex() == lanes[k + 1][0])
         signal = -1
         if conn.getTLSID():
             lights.append((conn.getTLSID(), conn.getTLLinkIndex()))
             signal = len(lights) - 1
+        if turn:
+            lane_next = net.getEdge(edges[k + 1]).getLane(lanes[k + 1][0])
+            first = _trim(_resample(lane_next.getShape(), spacing), radius, 0.0, spacing)[0]
+            via = net.getLane(conn.getViaLaneID()) if conn.getViaLaneID() else lane_out
+            add(_half_turn(points[-1][-2:], first, spacing), via, signal)
+            signal = -1
+            continue
         via = conn.getViaLaneID()
         while via:
             lane = net.getLane(via)

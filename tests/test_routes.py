@@ -1,0 +1,138 @@
+"""Routes, lanes and paths for the ego's vehicle class on small synthetic networks (no SUMO
+run): bus-only edges and bus lanes avoided, turnarounds driven from the outer lanes, every
+stop line ahead known, a user's .sumocfg read as SUMO reads it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sumo_networks
+
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.sumo.network import (
+    RouteError,
+    check_route,
+    choose_lanes,
+    is_turnaround,
+    path_offsets,
+    random_route,
+    read_net,
+    route_centerline,
+    shortest_route,
+)
+from sumo_lpv.sumo.sumocfg import SumocfgError, command_line, parse_time, read_sumocfg
+from sumo_lpv.vehicle import VehicleParams
+
+STEER_CURVATURE = math.tan(VehicleParams().max_steer) / VehicleParams().wheelbase  # 1/m
+
+
+@pytest.fixture(scope="module")
+def nets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("route_nets")
+    return {"bus": sumo_networks.bus_lanes(root / "bus"),
+            "narrow": sumo_networks.dead_end(root / "narrow", 1),
+            "wide": sumo_networks.dead_end(root / "wide", 3),
+            "signals": sumo_networks.two_signals(root / "signals")}
+
+
+def smoothed(net, route) -> ReferencePath:
+    c = route_centerline(net, route)
+    return ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals, c.lights,
+                         smoothing=2.0, max_curvature=0.7 * STEER_CURVATURE)
+
+
+def test_routes_and_lanes_avoid_a_bus_only_edge_and_a_bus_lane(nets):
+    net = read_net(nets["bus"])
+    route = shortest_route(net, "AB", "CE")
+    assert route == ["AB", "BD", "DC", "CE"]  # round, not by the bus-only BC
+    assert choose_lanes(net, route)[0] == (1, 1)  # never the bus lane AB_0
+    centre = route_centerline(net, route)
+    assert ("AB", 0) not in set(zip(centre.edges, centre.lanes, strict=True))
+    for seed in range(10):
+        drawn = random_route(net, np.random.default_rng(seed), 100.0)
+        assert "BC" not in drawn
+        check_route(net, drawn)
+    # a bus may take the shortcut
+    assert shortest_route(net, "AB", "CE", vclass="bus") == ["AB", "BC", "CE"]
+
+
+def test_a_route_over_a_bus_only_edge_is_refused_naming_the_edge(nets):
+    net = read_net(nets["bus"])
+    with pytest.raises(RouteError, match=r"edge 'BC' .*'passenger'.*allows bus"):
+        check_route(net, ["AB", "BC", "CE"])
+
+
+def test_a_turnaround_is_driven_from_the_outer_lanes_and_sharp_only_when_narrow(nets):
+    for name, lanes in (("narrow", 1), ("wide", 3)):
+        net = read_net(nets[name])
+        assert is_turnaround(net, "AB", "BA")
+        assert choose_lanes(net, ["AB", "BA"]) == [(0, 0), (0, 0)]  # outermost lanes
+        path = smoothed(net, ["AB", "BA"])
+        offsets = path_offsets(net, ["AB", "BA"], path.path.x, path.path.y)
+        kappa = np.abs(path.path.curvature).max()
+        if lanes == 1:  # 3.2 m between the lanes: no smoothing makes it drivable
+            assert kappa > 0.7 * STEER_CURVATURE * 1.2
+        else:  # 16 m between the outer lanes: a half circle of 8 m radius
+            assert kappa < 0.7 * STEER_CURVATURE * 1.05
+            assert 1.0 / kappa > 6.0
+            assert offsets.max() < 1.7  # never beyond the road's outer lanes
+
+
+def test_shortest_routes_avoid_turnarounds_where_another_way_exists(tmp_path):
+    from sumo_lpv.sumo import binaries
+
+    binaries.run("netgenerate", "--grid", "--grid.number", "3", "--grid.length", "100",
+                 "-o", "g.net.xml", cwd=tmp_path)
+    net = read_net(tmp_path / "g.net.xml")
+    route = shortest_route(net, "A0A1", "A1A0")  # straight back would be a turnaround
+    assert len(route) > 2
+    assert not any(is_turnaround(net, a, b) for a, b in zip(route, route[1:], strict=False))
+
+
+def test_every_stop_line_within_the_horizon_is_known(nets):
+    path = smoothed(read_net(nets["signals"]), ["AB", "BC", "CD"])
+    lines = path.stop_lines_within(0.0, 200.0)
+    assert [line.signal for line in lines] == ["B", "C"]
+    assert lines[1].s - lines[0].s == pytest.approx(7.0, abs=0.5)
+    assert path.stop_lines_within(lines[0].s, 200.0) == lines[1:]
+    assert path.stop_lines_within(0.0, lines[0].s - 1.0) == []
+
+
+def test_sumocfg_is_read_as_sumo_reads_it_and_the_command_line_overrides_it(tmp_path):
+    (tmp_path / "n.net.xml").write_text("<net/>")
+    (tmp_path / "r.rou.xml").write_text("<routes/>")
+    (tmp_path / "t.add.xml").write_text("<additional/>")
+    cfg = tmp_path / "c.sumocfg"
+    cfg.write_text('<configuration><input><net-file value="n.net.xml"/>'
+                   '<route-files value="r.rou.xml"/><additional-files value="t.add.xml"/>'
+                   '</input><time><begin value="1:00:00"/><end value="3700"/></time>'
+                   '<random_number><seed value="42"/></random_number>'
+                   '<processing><ignore-route-errors value="true"/></processing>'
+                   '</configuration>')
+    config = read_sumocfg(cfg)
+    assert config.net_file == tmp_path / "n.net.xml"
+    assert config.additional_files == (tmp_path / "t.add.xml",)
+    assert (config.begin, config.end, config.seed) == (3600.0, 3700.0, 42)
+    assert config.option("ignore-route-errors") == "true"
+    args = command_line(config, {"step-length": "0.1"}, (tmp_path / "extra.rou.xml",))
+    assert args[:2] == ["-c", str(cfg.resolve())]
+    assert args[args.index("--step-length") + 1] == "0.1"
+    routes = args[args.index("--route-files") + 1].split(",")
+    assert routes == [str(tmp_path / "r.rou.xml"), str(tmp_path / "extra.rou.xml")]
+    assert parse_time("1:02:03") == 3723.0
+
+
+@pytest.mark.parametrize("body, key", [
+    ('<input><net-file value="missing.net.xml"/></input>', "net-file"),
+    ('<input></input>', "net-file"),
+    ('<input><net-file value="n.net.xml"/></input><time><end value="x"/></time>', "end"),
+])
+def test_an_unusable_sumocfg_is_one_line_naming_the_key(tmp_path, body, key):
+    (tmp_path / "n.net.xml").write_text("<net/>")
+    cfg = tmp_path / "c.sumocfg"
+    cfg.write_text(f"<configuration>{body}</configuration>")
+    with pytest.raises(SumocfgError, match=f"'{key}'") as info:
+        read_sumocfg(cfg)
+    assert "\n" not in str(info.value) and "c.sumocfg" in str(info.value)
