@@ -30,6 +30,7 @@ import numpy as np
 from sumo_lpv.errors import NetworkError, RouteError
 
 LANE_CHANGE_LENGTH = 40.0  # m
+SHARED_LANE_COST = 0.6  # lane changes, per edge on a lane shared with oncoming traffic
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 
 
@@ -65,6 +66,12 @@ class Centerline:
 def allowed_lanes(edge, vclass: str) -> list[int]:
     """Indices of the lanes of ``edge`` that vehicles of class ``vclass`` may use."""
     return [lane.getIndex() for lane in edge.getLanes() if lane.allows(vclass)]
+
+
+def shared_lane(edge) -> int:
+    """Index of the lane of ``edge`` shared with oncoming traffic (the leftmost lane of a
+    bidirectional edge: SUMO's bidi edges overlap there), or -1."""
+    return edge.getLaneNumber() - 1 if edge.getBidi() is not None else -1
 
 
 def _connections(net, a: str, b: str, vclass: str):
@@ -161,7 +168,8 @@ def random_route(net, rng: np.random.Generator, min_length: float,
 
 def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tuple[int, int]]:
     """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP)
-    over the lanes and connections ``vclass`` may use.
+    over the lanes and connections ``vclass`` may use; a lane shared with oncoming traffic
+    costs SHARED_LANE_COST per edge, so the plan keeps off it until a turn needs it.
 
     The last edge is left by its rightmost-but-one allowed lane when it has several (a lane
     that the background traffic turning right does not need), else by its allowed lane.
@@ -169,6 +177,12 @@ def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tu
     n = len(edges)
     lanes = [net.getEdge(e).getLaneNumber() for e in edges]
     usable = [allowed_lanes(net.getEdge(e), vclass) for e in edges]
+    # cost of an edge driven on a lane shared with oncoming traffic, in lane changes
+    shared = [shared_lane(net.getEdge(e)) for e in edges]
+
+    def cost(k: int, i: int) -> float:
+        return SHARED_LANE_COST if i == shared[k] else 0.0
+
     inf = float("inf")
     # leave[k][i]: lane changes still needed when leaving edge k by lane i
     leave = [[inf] * lanes[k] for k in range(n)]
@@ -179,7 +193,8 @@ def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tu
 
     def fill_enter(k):
         for j in usable[k]:
-            enter[k][j] = min(abs(j - i) + leave[k][i] for i in usable[k])
+            enter[k][j] = cost(k, j) + min(abs(j - i) + cost(k, i) + leave[k][i]
+                                           for i in usable[k])
 
     fill_enter(n - 1)
     links = [_lane_links(net, edges[k], edges[k + 1], usable[k], usable[k + 1], vclass)
@@ -191,7 +206,7 @@ def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tu
     chosen = []
     entry = min(usable[0], key=lambda j: (enter[0][j], abs(j - last)))
     for k in range(n):
-        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + leave[k][i],
+        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + cost(k, i) + leave[k][i],
                                                   abs(entry - i)))
         chosen.append((entry, exit_lane))
         if k + 1 < n:

@@ -1,0 +1,133 @@
+"""Parity with SUMO's own driver: ``python benchmarks/bench_parity.py [--routes N] [--jobs J]``.
+
+Generated networks (``netgenerate --rand`` and ``--spider`` with several seeds, turnarounds
+and dead ends left in as netgenerate makes them) and the shipped barcelona_grid: for each
+route (the random route of a seed) the LPV ego and SUMO's driver (``--controller sumo``) on
+the same network, seed and traffic. Per route: completed, collisions, red lights, time to
+complete, rows SUMO has the ego on no lane, the largest distance of the front bumper from
+the centre of the lane SUMO reports, how far the path leaves the lane centres; then the
+targets of issue 11 against the totals. A route refused at start (exit 2) is counted as
+refused for both, with the reason.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from machine import describe
+
+from sumo_lpv.sumo import binaries
+
+ROOT = Path(__file__).resolve().parents[1]
+NETWORKS = {  # name: netgenerate arguments
+    "rand1": ["--rand", "--seed", "1", "--rand.iterations", "60", "--rand.min-distance", "60"],
+    "rand2": ["--rand", "--seed", "2", "--rand.iterations", "60", "--rand.min-distance", "60",
+              "--default.lanenumber", "2"],
+    "spider1": ["--spider", "--seed", "1", "--spider.arm-number", "5",
+                "--spider.circle-number", "4", "--spider.space-radius", "80"],
+    "spider2": ["--spider", "--seed", "2", "--spider.arm-number", "6",
+                "--spider.circle-number", "3", "--spider.space-radius", "70",
+                "--default.lanenumber", "2", "--spider.omit-center", "true"],
+}
+DURATION = 900.0  # s
+DENSITY = 20.0  # vehicles / h / km of lane
+
+
+def build(folder: Path) -> dict[str, Path]:
+    nets = {}
+    for name, args in NETWORKS.items():
+        binaries.run("netgenerate", *args, "--default-junction-type", "traffic_light",
+                     "--tls.cycle.time", "60", "-o", f"{name}.net.xml", cwd=folder)
+        nets[name] = folder / f"{name}.net.xml"
+    nets["barcelona_grid"] = ROOT / "networks" / "barcelona_grid" / "barcelona_grid.net.xml"
+    return nets
+
+
+def one_run(job: tuple[str, Path, int, str, Path]) -> dict:
+    from sumo_lpv.config import load_scenario
+    from sumo_lpv.run import execute
+    from sumo_lpv.sumo.network import RouteError
+
+    name, net, seed, controller, out = job
+    row = {"network": name, "seed": seed, "controller": controller}
+    try:
+        scenario = load_scenario(net, {"seed": seed, "controller": controller,
+                                       "duration": DURATION, "density": DENSITY,
+                                       "ego": {"min_route_length": 600.0},
+                                       "output": {"plots": False}})
+        summary = execute(scenario, out).summary
+    except RouteError as exc:
+        return {**row, "status": "refused", "reason": str(exc)}
+    keys = ("status", "collisions", "red_light_violations", "time_to_complete_s",
+            "no_lane_steps", "max_lane_offset_m", "max_path_offset_m", "stuck_reason")
+    return {**row, **{k: summary.get(k) for k in keys}}
+
+
+def table(rows: list[dict]) -> None:
+    by_route: dict[tuple, dict] = {}
+    for r in rows:
+        by_route.setdefault((r["network"], r["seed"]), {})[r["controller"]] = r
+    print("| network | seed | LPV status | SUMO status | LPV / SUMO time s | collisions | "
+          "red lights | no-lane rows | max bumper offset m | max path offset m |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for (net, seed), pair in sorted(by_route.items()):
+        lpv, sumo = pair.get("lpv", {}), pair.get("sumo", {})
+
+        def fmt(value, digits=1):
+            return "" if value is None else f"{value:.{digits}f}"
+
+        print(f"| {net} | {seed} | {lpv.get('status')} | {sumo.get('status')} | "
+              f"{fmt(lpv.get('time_to_complete_s'))} / {fmt(sumo.get('time_to_complete_s'))}"
+              f" | {lpv.get('collisions')} | {lpv.get('red_light_violations')} | "
+              f"{lpv.get('no_lane_steps')} | {fmt(lpv.get('max_lane_offset_m'), 2)} | "
+              f"{fmt(lpv.get('max_path_offset_m'), 2)} |")
+    for (net, seed), pair in sorted(by_route.items()):
+        if pair.get("lpv", {}).get("status") == "refused":
+            print(f"refused: {net} seed {seed}: {pair['lpv']['reason']}")
+    summarize(by_route)
+
+
+def summarize(by_route: dict) -> None:
+    pairs = [p for p in by_route.values() if p.get("lpv", {}).get("status") != "refused"]
+    sumo_done = [p for p in pairs if p["sumo"]["status"] == "completed"]
+    both = [p for p in sumo_done if p["lpv"]["status"] == "completed"]
+    ratios = [p["lpv"]["time_to_complete_s"] / p["sumo"]["time_to_complete_s"] for p in both]
+    lpv = [p["lpv"] for p in pairs]
+    print(f"\nroutes driven {len(pairs)} (refused at start {len(by_route) - len(pairs)}); "
+          f"SUMO's driver completed {len(sumo_done)}, the LPV ego {len(both)} of those "
+          f"(target all)")
+    print(f"collisions {sum(r['collisions'] for r in lpv)} (target 0); red lights "
+          f"{sum(r['red_light_violations'] for r in lpv)} (target 0); rows on no lane "
+          f"{sum(r['no_lane_steps'] or 0 for r in lpv)} (target 0); largest bumper offset "
+          f"{max((r['max_lane_offset_m'] or 0.0) for r in lpv):.2f} m (target <= 2)")
+    if ratios:
+        print(f"time ratio LPV / SUMO: median {statistics.median(ratios):.2f} "
+              f"(target <= 1.25), max {max(ratios):.2f}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--routes", type=int, default=5, help="seeds per network")
+    parser.add_argument("--jobs", type=int, default=1, help="parallel runs")
+    args = parser.parse_args()
+    print(f"machine: {describe()}")
+    with tempfile.TemporaryDirectory() as tmp:
+        nets = build(Path(tmp))
+        jobs = [(name, net, seed, controller, Path(tmp) / f"{name}-{seed}-{controller}")
+                for name, net in nets.items() for seed in range(1, args.routes + 1)
+                for controller in ("lpv", "sumo")]
+        print(f"{len(jobs) // 2} routes x (lpv, sumo), {DURATION:.0f} s, density {DENSITY}")
+        with ProcessPoolExecutor(args.jobs) as pool:
+            rows = list(pool.map(one_run, jobs))
+    table(rows)
+
+
+if __name__ == "__main__":
+    main()

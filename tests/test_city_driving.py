@@ -1,0 +1,141 @@
+"""What real city scenarios ask of a run, on small synthetic networks (libsumo): a user's
+whole .sumocfg, vehicle classes, turnarounds, sharp corners, close signals, a blocked road."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sumo_networks
+
+from sumo_lpv.config import load_scenario
+from sumo_lpv.run import execute
+from sumo_lpv.vehicle import BodyGeometry, VehicleParams
+
+FRONT = BodyGeometry().cog_to_front(VehicleParams())
+
+
+@pytest.fixture(scope="module")
+def nets(tmp_path_factory):
+    root = tmp_path_factory.mktemp("city_nets")
+    return {"bus": sumo_networks.bus_lanes(root / "bus"),
+            "narrow": sumo_networks.dead_end(root / "narrow", 1),
+            "wide": sumo_networks.dead_end(root / "wide", 3),
+            "corner": sumo_networks.sharp_corner(root / "corner"),
+            "signals": sumo_networks.two_signals(root / "signals"),
+            "straight": sumo_networks.straight(root / "straight")}
+
+
+def cli(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "sumo_lpv.cli", "run", *args, "--quiet",
+                           "--no-plots"], capture_output=True, text=True)
+
+
+def run(target: Path, out: Path, **overrides) -> tuple[dict, list[dict]]:
+    import csv
+
+    overrides.setdefault("output", {"plots": False})
+    summary = execute(load_scenario(target, overrides), out).summary
+    with open(out / "trajectory.csv", newline="") as f:
+        return summary, list(csv.DictReader(f))
+
+
+def refused(done: subprocess.CompletedProcess, *words: str) -> None:
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in done.stderr, done.stderr
+    for word in words:
+        assert word in lines[0], (word, lines[0])
+
+
+def test_a_sumocfg_with_additional_files_loads_and_its_options_count(nets, tmp_path):
+    folder = nets["straight"].parent
+    (folder / "types.add.xml").write_text(
+        '<additional>\n<vType id="private" vClass="passenger" maxSpeed="8"/>\n'
+        '<busStop id="stop" lane="BC_0" startPos="100" endPos="120"/>\n'
+        '<tlLogic id="unused" type="static" programID="x" offset="0"><phase duration="5" '
+        'state="G"/></tlLogic>\n</additional>\n')
+    (folder / "cars.rou.xml").write_text(
+        '<routes>\n<flow id="f" type="private" begin="100" end="400" period="20" '
+        'from="AB" to="BC" departLane="0"/>\n'
+        '<vehicle id="bad" depart="100" route="no_such_route"/>\n</routes>\n')
+    config = folder / "city.sumocfg"
+    config.write_text(
+        '<configuration>\n<input><net-file value="straight.net.xml"/>'
+        '<route-files value="cars.rou.xml"/><additional-files value="types.add.xml"/></input>\n'
+        '<time><begin value="100"/><end value="220"/></time>\n'
+        '<processing><ignore-route-errors value="true"/></processing>\n</configuration>\n')
+    done = cli(str(config), "--ego-route", "AB,BC", "--out", str(tmp_path / "out"))
+    assert done.returncode == 0, done.stderr  # 'private', the stop and the bad route load
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    rows = (tmp_path / "out" / "trajectory.csv").read_text().splitlines()[1:]
+    times = [float(r.split(",")[0]) for r in rows]
+    assert times[0] >= 100.0 and times[-1] <= 220.0 + 1e-6  # the file's time window
+    assert summary["mean_vehicles"] > 1.5  # the file's own traffic drives beside the ego
+    assert summary["route_completed"] and summary["collisions"] == 0
+
+
+def test_routes_and_lanes_for_a_passenger_car_avoid_the_bus_edge_and_lane(nets, tmp_path):
+    summary, rows = run(nets["bus"], tmp_path / "run", density=0.0, duration=200.0,
+                        ego={"from": "AB", "to": "CE"})
+    assert summary["route_completed"] and summary["no_lane_steps"] == 0
+    assert {r["edge"] for r in rows} >= {"BD", "DC"}  # round by the detour
+    assert not any(r["edge"] == "AB" and r["lane"] == "0" for r in rows)  # not the bus lane
+    refused(cli(str(nets["bus"]), "--ego-route", "AB,BC,CE", "--out", str(tmp_path / "x")),
+            "'BC'", "passenger")
+
+
+def test_a_dead_end_turnaround_is_driven_when_wide_and_refused_when_narrow(nets, tmp_path):
+    summary, _ = run(nets["wide"], tmp_path / "wide", density=0.0, duration=200.0,
+                     ego={"route": ["AB", "BA"]})
+    assert summary["route_completed"] and summary["collisions"] == 0
+    assert summary["no_lane_steps"] == 0 and summary["max_lane_offset_m"] <= 2.0
+    refused(cli(str(nets["narrow"]), "--ego-route", "AB,BA", "--out", str(tmp_path / "n")),
+            "'AB'", "turn")
+    assert not (tmp_path / "n" / "summary.json").exists()  # refused before it started
+
+
+def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_path):
+    summary, _ = run(nets["corner"], tmp_path / "run", density=0.0, duration=120.0,
+                     ego={"route": ["AB", "BC"]})
+    assert summary["route_completed"]
+    assert summary["no_lane_steps"] == 0
+    assert summary["max_lane_offset_m"] <= 2.0
+    assert 0.0 < summary["max_path_offset_m"] <= 2.0
+
+
+def test_of_two_signals_7_m_apart_the_ego_stops_at_the_red_one(nets, tmp_path):
+    from sumo_lpv.sumo.network import read_net
+
+    summary, rows = run(nets["signals"], tmp_path / "run", density=0.0, duration=120.0,
+                        ego={"route": ["AB", "BC", "CD"]})
+    assert summary["route_completed"] and summary["red_light_violations"] == 0
+    line_c = read_net(nets["signals"]).getLane("BC_0").getShape()[-1][0]
+    t = np.array([float(r["time_s"]) for r in rows])
+    x = np.array([float(r["x_m"]) for r in rows])
+    yaw = np.array([float(r["yaw_rad"]) for r in rows])
+    front = x + FRONT * np.cos(yaw)
+    red = t < 40.0
+    assert front[red].max() < line_c  # waited before C's line while C was red ...
+    assert front[red].max() > line_c - 6.0  # ... past B's (green) line, at C's
+    assert front.max() > line_c + 100.0
+
+
+def test_a_blocked_road_ends_the_run_as_stuck_with_the_reason(nets, tmp_path):
+    folder = nets["straight"].parent
+    (folder / "blocker.rou.xml").write_text(
+        '<routes>\n<route id="r" edges="AB BC"/>\n'
+        '<vehicle id="broken" route="r" depart="0" departPos="150" departLane="0">'
+        '<stop lane="AB_0" endPos="160" duration="10000"/></vehicle>\n'
+        '<vehicle id="broken2" route="r" depart="0" departPos="150" departLane="1">'
+        '<stop lane="AB_1" endPos="160" duration="10000"/></vehicle>\n</routes>\n')
+    summary, _ = run(nets["straight"], tmp_path / "run", density=0.0, duration=400.0,
+                     stuck_after=30.0, routes=[str(folder / "blocker.rou.xml")],
+                     ego={"route": ["AB", "BC"]})
+    assert summary["status"] == "stuck"
+    assert summary["stuck_reason"] == "leader standing"
+    assert summary["sim_time_s"] < 120.0 and summary["collisions"] == 0
