@@ -4,6 +4,7 @@ stop line ahead known, a user's .sumocfg read as SUMO reads it."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -88,7 +89,7 @@ def test_shortest_routes_avoid_turnarounds_where_another_way_exists(tmp_path):
     net = read_net(tmp_path / "g.net.xml")
     route = shortest_route(net, "A0A1", "A1A0")  # straight back would be a turnaround
     assert len(route) > 2
-    assert not any(is_turnaround(net, a, b) for a, b in zip(route, route[1:], strict=False))
+    assert not any(is_turnaround(net, a, b) for a, b in itertools.pairwise(route))
 
 
 def test_every_stop_line_within_the_horizon_is_known(nets):
