@@ -200,7 +200,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
     s = result.summary
-    print(f"{s['status']}: {s['distance_m']:.0f} m of {s['route_length_m']:.0f} m in "
+    status = f"{s['status']} ({s['stuck_reason']})" if s.get("stuck_reason") else s["status"]
+    print(f"{status}: {s['distance_m']:.0f} m of {s['route_length_m']:.0f} m in "
           f"{s['sim_time_s']:.0f} s simulated ({s['wall_time_s']:.1f} s wall), RMSE speed "
           f"{_number(s['rmse_speed_mps'])} m/s, lateral {_number(s['rmse_lat_m'])} m, "
           f"collisions {s['collisions']}, red-light violations {s['red_light_violations']} "

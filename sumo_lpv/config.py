@@ -37,9 +37,10 @@ class EgoConfig:
     origin: str = ""  # TOML key "from"
     destination: str = ""  # TOML key "to"
     via: tuple[str, ...] = ()  # edges the route from "from" to "to" must pass, in order
-    depart: float = 0.0  # s
+    depart: float = 0.0  # s after the start of the simulation (a .sumocfg's begin)
     min_route_length: float = 1000.0  # m, for a route chosen by the seed
     vehicle_id: str = "ego"
+    vclass: str = "passenger"  # SUMO vehicle class: the lanes and edges it may use
 
 
 @dataclass(frozen=True)
@@ -48,10 +49,10 @@ class PlannerConfig:
 
     max_speed: float = 13.89  # m/s, on top of the lane speed limits
     max_lateral_accel: float = 1.5  # m/s^2
-    max_accel: float = 1.0  # m/s^2
+    max_accel: float = 2.0  # m/s^2 (SUMO's passenger car: 2.6)
     max_decel: float = 3.0  # m/s^2, comfortable braking
     emergency_decel: float = 6.0  # m/s^2, used only when a leader forces it
-    max_jerk: float = 1.5  # m/s^3
+    max_jerk: float = 3.0  # m/s^3
     min_gap: float = 2.5  # m, bumper to bumper when standing behind a leader
     time_headway: float = 1.2  # s
     stop_line_margin: float = 1.5  # m between front bumper and stop line when waiting
@@ -83,7 +84,8 @@ class Scenario:
     network: Path
     name: str = ""
     seed: int = 1
-    duration: float = 600.0  # s
+    duration: float = 600.0  # s, from the start of the simulation (a .sumocfg's begin)
+    stuck_after: float = 300.0  # s without progress that end the run as stuck
     density: float = 20.0  # vehicles / h / km of lane
     controller: str = "lpv"
     routes: tuple[Path, ...] = ()  # background traffic files instead of random trips
@@ -103,8 +105,20 @@ class Scenario:
 
     @property
     def run_name(self) -> str:
-        name = self.name or self.network.stem.removesuffix(".net")
+        name = self.name or network_name(self.network)
         return f"{name}-{self.controller}-seed{self.seed}"
+
+
+NETWORK_SUFFIXES = (".net.xml", ".net.xml.gz")
+
+
+def network_name(path: Path) -> str:
+    """The name of a network file without its suffix (``.net.xml`` or ``.net.xml.gz``)."""
+    name = path.name
+    for suffix in sorted(NETWORK_SUFFIXES, key=len, reverse=True):
+        if name.endswith(suffix):
+            return name.removesuffix(suffix)
+    return path.stem
 
 
 _TABLES = {"ego": EgoConfig, "planner": PlannerConfig, "sumo": SumoConfig,
@@ -171,6 +185,9 @@ def _validate(s: Scenario, source: str) -> None:
 
     need(0 <= s.seed <= MAX_SEED, "seed", f"in 0 ... {MAX_SEED} (SUMO's range)", s.seed)
     need(s.duration > 0, "duration", "> 0 (seconds)", s.duration)
+    need(s.stuck_after > 0, "stuck_after", "> 0 (seconds)", s.stuck_after)
+    need(bool(s.ego.vclass), "ego.vclass", "a SUMO vehicle class such as passenger",
+         s.ego.vclass)
     need(0 <= s.density <= MAX_DENSITY, "density",
          f">= 0 and <= {MAX_DENSITY:.0f} (vehicles per hour per km of lane)", s.density)
     need(s.controller in CONTROLLERS, "controller", f"one of {', '.join(CONTROLLERS)}",
@@ -200,7 +217,8 @@ def _validate(s: Scenario, source: str) -> None:
          "sumo.collision_action", "warn, none, teleport or remove", s.sumo.collision_action)
     need(s.output.log_rate in LOG_RATES, "output.log_rate", "outer or inner", s.output.log_rate)
     _validate_robustness(s, need)
-    need(s.network.is_file(), "network", "an existing .net.xml file", str(s.network))
+    need(s.network.is_file(), "network", "an existing .net.xml or .net.xml.gz file",
+         str(s.network))
     for route in s.routes:
         need(route.is_file(), "routes", "existing route files", str(route))
     need(s.sumocfg is None or s.sumocfg.is_file(), "sumocfg", "an existing .sumocfg file",
@@ -265,11 +283,11 @@ def _resolve(base: Path, path: Path) -> Path:
 
 
 def find_network(folder: Path, source: str) -> Path:
-    """The single ``*.net.xml`` in a network folder."""
-    nets = sorted(folder.glob("*.net.xml"))
+    """The single ``*.net.xml`` (or ``*.net.xml.gz``) in a network folder."""
+    nets = sorted(p for suffix in NETWORK_SUFFIXES for p in folder.glob(f"*{suffix}"))
     if len(nets) != 1:
         raise ConfigError(f"{source}: network folder {folder} must hold exactly one "
-                          f".net.xml, found {len(nets)}")
+                          f".net.xml or .net.xml.gz, found {len(nets)}")
     return nets[0]
 
 
@@ -320,17 +338,28 @@ def load_scenario(target: Path, overrides: dict | None = None) -> Scenario:
     if target.suffix == ".toml":
         return scenario_from_dict(merge(read_toml(target), overrides), source,
                                   target.resolve().parent)
-    if target.name.endswith(".net.xml"):
+    if target.name.endswith(NETWORK_SUFFIXES):
         return scenario_from_dict(merge({"network": str(target.resolve())}, overrides),
                                   source, target.resolve().parent)
     if target.suffix == ".sumocfg":
-        from sumo_lpv.sumo.sumocfg import read_sumocfg
-
-        network, routes = read_sumocfg(target)
-        data = merge({"network": str(network), "routes": [str(r) for r in routes],
-                      "sumocfg": str(target.resolve()), "density": 0.0}, overrides)
-        return scenario_from_dict(data, source, target.resolve().parent)
+        return scenario_from_dict(merge(_sumocfg_defaults(target), overrides), source,
+                                  target.resolve().parent)
     raise ConfigError(f"{target}: expected a network folder, a .toml, a .net.xml or a .sumocfg")
+
+
+def _sumocfg_defaults(target: Path) -> dict:
+    """A .sumocfg's network, seed and time window as scenario values (SUMO loads its route
+    and additional files itself; no random traffic unless asked)."""
+    from sumo_lpv.sumo.sumocfg import read_sumocfg
+
+    config = read_sumocfg(target)
+    data: dict[str, Any] = {"network": str(config.net_file), "sumocfg": str(config.path),
+                            "density": 0.0}
+    if config.seed is not None:
+        data["seed"] = config.seed
+    if config.end is not None:
+        data["duration"] = config.end - config.begin
+    return data
 
 
 def scenario_to_dict(s: Scenario) -> dict:
@@ -346,7 +375,7 @@ def scenario_to_dict(s: Scenario) -> dict:
 
     data = {
         "network": str(s.network), "name": s.name, "seed": s.seed, "duration": s.duration,
-        "density": s.density, "controller": s.controller,
+        "stuck_after": s.stuck_after, "density": s.density, "controller": s.controller,
         "routes": [str(r) for r in s.routes],
     }
     if s.sumocfg is not None:

@@ -16,6 +16,7 @@ from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller, body_frame_errors
 from sumo_lpv.inner_loop import InnerLoop
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
+from sumo_lpv.planning.progress import waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
@@ -25,29 +26,57 @@ from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleS
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
 MAX_CURVATURE_SHARE = 0.7  # of the curvature at full steering, for the reference path
+SHARP_TOLERANCE = 1.1  # a path left sharper than this times its limit cannot be driven
+STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
+END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
 
 
-def planner_limits(p: PlannerConfig) -> PlannerLimits:
+def planner_limits(p: PlannerConfig, front: float = 0.0) -> PlannerLimits:
+    """The planner's limits; the route ends with the front bumper (``front`` m ahead of
+    the CoG) END_MARGIN m before the end of the last lane, still on it."""
     speed = SpeedLimits(max_speed=p.max_speed, max_lateral_accel=p.max_lateral_accel,
                         max_accel=p.max_accel, max_decel=p.max_decel, max_jerk=p.max_jerk)
     return PlannerLimits(speed=speed, emergency_decel=p.emergency_decel, min_gap=p.min_gap,
                          time_headway=p.time_headway, stop_line_margin=p.stop_line_margin,
-                         horizon=p.horizon)
+                         horizon=p.horizon, end_margin=front + END_MARGIN)
 
 
-def reference_path(net, route: list[str], params: VehicleParams,
-                   planner: PlannerConfig) -> ReferencePath:
-    """The ego's centre-line, smoothed, never sharper than its steering allows."""
-    from sumo_lpv.sumo.network import route_centerline
+def reference_path(net, route: list[str], params: VehicleParams, planner: PlannerConfig,
+                   vclass: str = "passenger") -> ReferencePath:
+    """The ego's centre-line over the lanes ``vclass`` may use, smoothed, never sharper
+    than its steering allows; RouteError (naming the edges) where no smoothing within the
+    road makes a turn drivable (a turnaround on a road narrower than the turning circle)."""
+    from sumo_lpv.sumo.network import RouteError, route_centerline
 
-    centre = route_centerline(net, route)
-    return ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
+    centre = route_centerline(net, route, vclass)
+    limit = MAX_CURVATURE_SHARE * math.tan(params.max_steer) / params.wheelbase
+    path = ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
                          centre.signals, centre.lights,
-                         smoothing=planner.curvature_smoothing / 2,
-                         max_curvature=MAX_CURVATURE_SHARE * math.tan(params.max_steer)
-                         / params.wheelbase)
+                         smoothing=planner.curvature_smoothing / 2, max_curvature=limit)
+    s, curvature = path.sharpest()
+    if curvature > SHARP_TOLERANCE * limit:
+        before, after = _edges_around(path, s)
+        raise RouteError(f"edge '{before}' to '{after}': a turn of {1 / curvature:.1f} m "
+                         f"radius, tighter than the car's {1 / limit:.1f} m, and the road is "
+                         f"not wide enough to round it out")
+    return path
+
+
+def _edges_around(path: ReferencePath, s: float) -> tuple[str, str]:
+    """The route edges (not junction lanes) just before and just after arc length ``s``."""
+    step = 0.5
+    before = after = path.label(s)[0]
+    at = s
+    while before.startswith(":") and at > 0.0:
+        at -= step
+        before = path.label(at)[0]
+    at = s
+    while after.startswith(":") and at < path.length:
+        at += step
+        after = path.label(at)[0]
+    return before, after
 
 
 class StepRecord(NamedTuple):
@@ -57,6 +86,9 @@ class StepRecord(NamedTuple):
     distance: float  # m driven in this step
     passed_red: bool  # crossed a stop line that showed red at the last look
     off_lane: bool  # SUMO sees the ego more than OFF_LANE m beside its lane's centre
+    no_lane: bool  # SUMO has the ego on no lane (off the road: unseen by the traffic)
+    lane_offset: float  # m, front bumper from the centre of the lane SUMO reports (0: none)
+    waiting_for: str  # why it would wait if it stood (``progress.waiting_for``)
 
 
 class Ego(ABC):
@@ -89,19 +121,25 @@ class Ego(ABC):
         """One SUMO step of ``dt`` s from ``sim_time``."""
 
     def _new_planner(self, inner_sample_time: float) -> LocalPlanner:
-        return LocalPlanner(self.path, planner_limits(self.planner_config),
+        return LocalPlanner(self.path, planner_limits(self.planner_config, self.front),
                             SteadySlip.of(self.params), inner_sample_time, s0=self.s)
 
     def _signal(self) -> SignalAhead | None:
-        return signal_ahead(self.backend, self.path, self.s + self.front)
+        return signal_ahead(self.backend, self.path, self.s + self.front,
+                            self.planner_config.horizon)
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
                 sur: Surroundings) -> StepRecord:
         """The step's record; remembers ``light`` for the next red-light check."""
-        passed_red = ran_red(self.backend, self._light, light)
+        passed_red = ran_red(self.backend, self._light, self.s + self.front)
         self._light = light
-        off_lane = abs(sur.lateral_offset) > OFF_LANE and not sur.edge.startswith(":")
-        return StepRecord(rows, distance, passed_red, off_lane)
+        no_lane = sur.lane_index < 0
+        offset = 0.0 if no_lane else abs(sur.lateral_offset)
+        off_lane = offset > OFF_LANE and not sur.edge.startswith(":")
+        reason = waiting_for(sur.leader_gap, sur.leader_speed,
+                             light.distance if light else float("inf"),
+                             light.state if light else "", sur.yield_distance)
+        return StepRecord(rows, distance, passed_red, off_lane, no_lane, offset, reason)
 
 
 def traffic_of(sur: Surroundings, light: SignalAhead | None,
@@ -194,25 +232,31 @@ class EgoDriver(Ego):
 
 
 class SignalAhead(NamedTuple):
-    """The next stop line on the ego's path and its signal now."""
+    """The stop line the ego must heed and its signal now."""
 
     line: StopLine
     distance: float  # m, front bumper to the stop line, along the path
     state: str  # SUMO link state of the signal: r, y, g, G, ...
 
 
-def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float) -> SignalAhead | None:
-    """The first stop line beyond the front bumper at arc length ``s_front`` [m]."""
-    line = path.stop_line_after(s_front)
-    if line is None:
-        return None
-    return SignalAhead(line, line.s - s_front, backend.link_state(line.signal, line.link))
+def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float,
+                 horizon: float) -> SignalAhead | None:
+    """Of the stop lines within ``horizon`` m beyond the front bumper (at arc length
+    ``s_front`` [m]), the first whose signal may ask for a stop (red, amber), else the
+    first: every stop line ahead counts, so a red light a few metres after a green one
+    is not hidden behind it."""
+    lines = path.stop_lines_within(s_front, horizon) or (
+        [line] if (line := path.stop_line_after(s_front)) else [])
+    ahead = [SignalAhead(line, line.s - s_front, backend.link_state(line.signal, line.link))
+             for line in lines]
+    return next((a for a in ahead if a.state in STOP_STATES), ahead[0] if ahead else None)
 
 
-def ran_red(backend: SumoBackend, before: SignalAhead | None, now: SignalAhead | None) -> bool:
-    """The stop line of ``before`` was crossed during the last step while its link was
-    red both at the last look and now (a car that starts as it turns green is not counted)."""
-    if before is None or (now is not None and now.line == before.line):
+def ran_red(backend: SumoBackend, before: SignalAhead | None, s_front: float) -> bool:
+    """The front bumper (now at arc length ``s_front`` [m]) crossed the stop line of
+    ``before`` during the last step while its link was red both at the last look and now
+    (a car that starts as it turns green is not counted)."""
+    if before is None or s_front <= before.line.s:
         return False
     return (before.state in "rR"
             and backend.link_state(before.line.signal, before.line.link) in "rR")

@@ -24,10 +24,11 @@ from sumo_lpv.columns import COLUMN
 from sumo_lpv.config import Scenario, scenario_to_dict
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import Ego, EgoDriver, SumoDrivenEgo, reference_path
-from sumo_lpv.errors import SimulationError, one_line
+from sumo_lpv.ego import Ego, EgoDriver, StepRecord, SumoDrivenEgo, reference_path
+from sumo_lpv.errors import RouteError, SimulationError, one_line
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
+from sumo_lpv.planning.progress import ProgressWatch
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run_folder import SSM_OUTPUT, check_folder, claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
@@ -61,6 +62,9 @@ class _Books:
     teleports: int = 0
     ego_teleported: bool = False
     off_lane_steps: int = 0
+    no_lane_steps: int = 0  # rows SUMO has the ego on no lane
+    max_lane_offset: float = 0.0  # m, front bumper from the reported lane's centre
+    stuck_reason: str | None = None
     vehicles: list[int] = field(default_factory=list)
     seen_collisions: set = field(default_factory=set)
     collision_events: list[dict] = field(default_factory=list)
@@ -80,39 +84,56 @@ class _Session:
     sumo_args: list[str]
     route: list[str]
     body: BodyGeometry
+    begin: float  # s, SUMO's clock at the start (a .sumocfg's begin, else 0)
+    max_path_offset: float  # m, of the path from the centre-lines of the route's road
 
 
-def resolve_route(scenario: Scenario, net) -> list[str]:
-    """The ego's edges: given, from/to(/via) shortest paths, or random by the seed."""
+def resolve_route(scenario: Scenario, net,
+                  drivable: Callable[[list[str]], bool] | None = None) -> list[str]:
+    """The ego's edges for its vehicle class: given, from/to(/via) shortest paths, or
+    random by the seed (among the ``drivable`` ones)."""
     from sumo_lpv.sumo.network import check_route, random_route, shortest_route
 
     ego = scenario.ego
     if ego.route:
         route = list(ego.route)
-        check_route(net, route)
+        check_route(net, route, ego.vclass)
         return route
     if ego.origin:
         stops = [ego.origin, *ego.via, ego.destination]
         route = []
         for a, b in itertools.pairwise(stops):
-            leg = shortest_route(net, a, b)
+            leg = shortest_route(net, a, b, ego.vclass)
             route += leg if not route else leg[1:]
-        check_route(net, route)
+        check_route(net, route, ego.vclass)
         return route
     rng = np.random.default_rng(scenario.seed)
-    return random_route(net, rng, ego.min_route_length)
+    return random_route(net, rng, ego.min_route_length, ego.vclass, drivable)
 
 
-def sumo_args(scenario: Scenario, routes: list[Path], links: Path | None = None) -> list[str]:
-    """SUMO's options for ``scenario``; route paths holding a comma are linked in ``links``."""
-    args = ["-n", str(scenario.network), "--step-length", str(scenario.sumo.step_length),
-            "--seed", str(scenario.seed), "--time-to-teleport", "-1",
-            "--collision.action", scenario.sumo.collision_action,
-            "--collision.check-junctions", "true", "--collision.mingap-factor", "0",
-            "--no-step-log", "true", "--no-warnings", "true", "--begin", "0"]
+def sumo_args(scenario: Scenario, routes: list[Path], links: Path | None = None,
+              begin: float = 0.0) -> list[str]:
+    """SUMO's command line: a user's .sumocfg whole (``-c``) with only what the run needs
+    set over it (step, seed, collision checks, the end of the run's window; its teleport
+    and every other option stay), else the network and ``routes`` with sumo-lpv's own
+    options (no teleports). Route paths holding a comma are linked in ``links``."""
+    from sumo_lpv.sumo.sumocfg import command_line, read_sumocfg
+
+    options = {"step-length": str(scenario.sumo.step_length), "seed": str(scenario.seed),
+               "collision.action": scenario.sumo.collision_action,
+               "collision.check-junctions": "true", "collision.mingap-factor": "0",
+               "no-step-log": "true", "no-warnings": "true"}
+    extra = list(scenario.sumo.extra_args)
+    if scenario.sumocfg is not None:
+        options["end"] = str(begin + scenario.duration + scenario.sumo.step_length)
+        config = read_sumocfg(scenario.sumocfg)
+        return command_line(config, options, tuple(routes), links) + extra
+    args = ["-n", str(scenario.network), "--time-to-teleport", "-1", "--begin", "0"]
+    for name, value in options.items():
+        args += [f"--{name}", value]
     if routes:
         args += ["-r", file_list(routes, links)]
-    return args + list(scenario.sumo.extra_args)
+    return args + extra
 
 
 def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = None,
@@ -127,14 +148,14 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
     again; SUMO's own errors as SimulationError).
     """
     check_folder(out_dir, overwrite)
-    net, route = _checked_inputs(scenario)
+    net, route, path = _checked_inputs(scenario)
     claim_folder(out_dir, overwrite)
     books = _Books()
     wall_start = time.perf_counter()
     session: _Session | None = None
     try:
         with tempfile.TemporaryDirectory(prefix="sumo-lpv-links-") as links:
-            session = _set_up(scenario, out_dir, backend, net, route, Path(links))
+            session = _set_up(scenario, out_dir, backend, net, route, path, Path(links))
             _simulate(session, books, progress)
     except KeyboardInterrupt:
         books.status = "interrupted"
@@ -171,34 +192,51 @@ def _simulate(session: _Session, books: _Books,
             session.backend.close()
 
 
-def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str]]:
-    """The network (sumolib) and the ego's route; RouteError, NetworkError or ConfigError
-    (too much traffic) before anything is written."""
+def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str], ReferencePath]:
+    """The network (sumolib), the ego's route for its vehicle class and the path it can
+    drive there (a random route only among drivable ones); RouteError, NetworkError or
+    ConfigError (too much traffic) before anything is written."""
     from sumo_lpv.sumo.network import read_net
     from sumo_lpv.sumo.traffic import check_traffic_size
 
     net = read_net(scenario.network)
-    route = resolve_route(scenario, net)
+    params = load_design().settings.vehicle
+    vclass = scenario.ego.vclass
+    paths: dict[tuple[str, ...], ReferencePath] = {}  # built while choosing, kept
+
+    def drivable(edges: list[str]) -> bool:
+        try:
+            paths[tuple(edges)] = reference_path(net, edges, params, scenario.planner, vclass)
+        except RouteError:
+            return False
+        return True
+
+    route = resolve_route(scenario, net, drivable)
+    path = paths.get(tuple(route)) or reference_path(net, route, params, scenario.planner,
+                                                     vclass)
     if scenario.sumocfg is None:
         check_traffic_size(scenario.network, scenario.density, scenario.duration)
-    return net, route
+    return net, route, path
 
 
 def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net: Any,
-            route: list[str], links: Path) -> _Session:
-    """Reference path, controller, traffic and ego on ``route``; config.toml written."""
+            route: list[str], path: ReferencePath, links: Path) -> _Session:
+    """Controller, traffic and ego on ``route``; config.toml written."""
     from sumo_lpv.sumo.backend import ApiBackend
+    from sumo_lpv.sumo.network import path_offsets
+    from sumo_lpv.sumo.sumocfg import read_sumocfg
     from sumo_lpv.sumo.traffic import random_traffic
 
+    design = load_design()
+    params, body = design.settings.vehicle, BodyGeometry()
+    offsets = path_offsets(net, route, path.path.x, path.path.y, scenario.ego.vclass)
     resolved = scenario_to_dict(scenario)
     resolved["ego"].update(route=route, via=[], **{"from": "", "to": ""})
     write_toml(out_dir / "config.toml", resolved)
 
-    design = load_design()
-    params, body = design.settings.vehicle, BodyGeometry()
     controller = None if scenario.controller == "sumo" else \
         make_controller(scenario.controller, scenario.robustness.delays_s)
-    path = reference_path(net, route, params, scenario.planner)
+    begin = read_sumocfg(scenario.sumocfg).begin if scenario.sumocfg is not None else 0.0
     routes = list(scenario.routes)
     if scenario.sumocfg is None:
         generated = random_traffic(scenario.network, out_dir / "traffic", scenario.density,
@@ -215,8 +253,10 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner",
                         robustness=scenario.robustness, seed=scenario.seed)
-    args = sumo_args(scenario, routes, links) + ssm_options(ego_id, out_dir / SSM_OUTPUT)
-    return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body)
+    args = (sumo_args(scenario, routes, links, begin)
+            + ssm_options(ego_id, out_dir / SSM_OUTPUT))
+    return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body,
+                    begin, float(offsets.max()))
 
 
 def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
@@ -226,23 +266,24 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
     ego_id = scenario.ego.vehicle_id
     params = ego.params
     backend.add_vehicle_type(EGO_TYPE, session.body.length(params), session.body.width,
-                             scenario.planner.min_gap)
-    backend.add_vehicle(ego_id, session.route, scenario.ego.depart, EGO_TYPE)
+                             scenario.planner.min_gap, scenario.ego.vclass)
+    backend.add_vehicle(ego_id, session.route, session.begin + scenario.ego.depart, EGO_TYPE)
+    end = session.begin + scenario.duration
+    books.sim_time = backend.time()
     while not backend.has_vehicle(ego_id):
         backend.step()
         books.sim_time = books.start_time = backend.time()
-        if books.sim_time > scenario.duration:
+        if books.sim_time > end:
             raise SimulationError(f"the ego could not be inserted within "
                                   f"{scenario.duration} s (its first lane stayed blocked)")
     dt = scenario.sumo.step_length
-    while books.sim_time < scenario.duration:
+    watch = ProgressWatch(scenario.stuck_after)
+    while books.sim_time < end - 1e-9:
         record = ego.step(books.sim_time, dt)
-        for row in record.rows:
-            writer.write(row)
-        books.log += record.rows
-        books.distance += record.distance
-        books.red_light_violations += record.passed_red
-        books.off_lane_steps += record.off_lane
+        _book(books, record, writer)
+        if watch.update(books.sim_time, ego.s):
+            books.status, books.stuck_reason = "stuck", record.waiting_for
+            return
         backend.step()
         books.sim_time = backend.time()
         books.vehicles.append(backend.vehicle_count())
@@ -262,6 +303,18 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
             books.status = "completed"
             return
     books.status = "duration_reached"
+
+
+def _book(books: _Books, record: StepRecord, writer: TrajectoryWriter) -> None:
+    """Write and count what one step of the ego produced."""
+    for row in record.rows:
+        writer.write(row)
+    books.log += record.rows
+    books.distance += record.distance
+    books.red_light_violations += record.passed_red
+    books.off_lane_steps += record.off_lane
+    books.no_lane_steps += record.no_lane
+    books.max_lane_offset = max(books.max_lane_offset, record.lane_offset)
 
 
 def _count_collisions(backend: SumoBackend, ego: str, counters: _Books,
@@ -328,6 +381,10 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "ego_removed": books.status == "ego_removed",
         "ego_teleported": books.ego_teleported,
         "off_lane_steps": books.off_lane_steps,
+        "no_lane_steps": books.no_lane_steps,
+        "max_lane_offset_m": books.max_lane_offset,
+        "max_path_offset_m": session.max_path_offset if session is not None else None,
+        "stuck_reason": books.stuck_reason,
         "saturated_steps": controller.saturation_count if controller else None,
         "scheduling_clamped_steps": controller.scheduling_clamped_count if controller
         else None,

@@ -52,31 +52,38 @@ def refused(done: subprocess.CompletedProcess, *words: str) -> None:
         assert word in lines[0], (word, lines[0])
 
 
-def test_a_sumocfg_with_additional_files_loads_and_its_options_count(nets, tmp_path):
-    folder = nets["straight"].parent
+def test_a_sumocfg_with_additional_files_loads_and_its_options_count(networks, tmp_path):
+    """Vehicle types, a bus stop and a signal program of the user's additional file, its
+    time window and ignore-route-errors all count (SUMO refuses each of them otherwise)."""
+    net = networks["signalled"]  # its own program: red 45 s, green 60 s, amber 3 s
+    folder = tmp_path / "cfg"
+    folder.mkdir()
     (folder / "types.add.xml").write_text(
         '<additional>\n<vType id="private" vClass="passenger" maxSpeed="8"/>\n'
         '<busStop id="stop" lane="BC_0" startPos="100" endPos="120"/>\n'
-        '<tlLogic id="unused" type="static" programID="x" offset="0"><phase duration="5" '
-        'state="G"/></tlLogic>\n</additional>\n')
+        '<tlLogic id="B" type="static" programID="always_green" offset="0">'
+        '<phase duration="1000" state="G"/></tlLogic>\n</additional>\n')
     (folder / "cars.rou.xml").write_text(
-        '<routes>\n<flow id="f" type="private" begin="100" end="400" period="20" '
-        'from="AB" to="BC" departLane="0"/>\n'
-        '<vehicle id="bad" depart="100" route="no_such_route"/>\n</routes>\n')
+        '<routes>\n<flow id="f" type="private" begin="100" end="400" period="15" '
+        'from="AB" to="BC"/>\n<vehicle id="bad" depart="100"><route edges="BC AB"/></vehicle>\n'
+        '</routes>\n')
     config = folder / "city.sumocfg"
     config.write_text(
-        '<configuration>\n<input><net-file value="straight.net.xml"/>'
+        f'<configuration>\n<input><net-file value="{net}"/>'
         '<route-files value="cars.rou.xml"/><additional-files value="types.add.xml"/></input>\n'
-        '<time><begin value="100"/><end value="220"/></time>\n'
+        '<time><begin value="100"/><end value="200"/></time>\n'
         '<processing><ignore-route-errors value="true"/></processing>\n</configuration>\n')
     done = cli(str(config), "--ego-route", "AB,BC", "--out", str(tmp_path / "out"))
-    assert done.returncode == 0, done.stderr  # 'private', the stop and the bad route load
+    assert done.returncode == 0, done.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     rows = (tmp_path / "out" / "trajectory.csv").read_text().splitlines()[1:]
-    times = [float(r.split(",")[0]) for r in rows]
-    assert times[0] >= 100.0 and times[-1] <= 220.0 + 1e-6  # the file's time window
+    times = np.array([float(r.split(",")[0]) for r in rows])
+    x = np.array([float(r.split(",")[1]) for r in rows])
+    assert times[0] >= 100.0 and times[-1] <= 200.0 + 1e-6  # the file's time window
+    # the network's own program is red from 108 s to 153 s; the file's is always green
+    assert times[np.argmax(x > 150.0)] < 140.0
     assert summary["mean_vehicles"] > 1.5  # the file's own traffic drives beside the ego
-    assert summary["route_completed"] and summary["collisions"] == 0
+    assert summary["collisions"] == 0 and summary["red_light_violations"] == 0
 
 
 def test_routes_and_lanes_for_a_passenger_car_avoid_the_bus_edge_and_lane(nets, tmp_path):

@@ -27,7 +27,18 @@ from sumo_lpv.sumo.conventions import (
 
 SPEED_MODE_EXTERNAL = 32  # SUMO checks nothing; the controller owns the speed
 LANE_CHANGE_MODE_OFF = 0
-KEEP_ROUTE_EXACT = 3  # map onto the route, but keep the exact x, y (bits 1 and 2)
+# moveToXY's keepRoute bits: 1 map onto the route's edges only, 2 keep the exact x, y
+# (lateral position too), 4 ignore the lane permissions when mapping. sumo-lpv uses 2 | 4
+# with the path's edge and lane as the hint, measured on the Berlin scenario (5 random
+# passenger routes, seeds 2-6, 0.1 s rows): keepRoute 3 left the ego on no lane in 9 rows,
+# 7 in 99 rows (multi-lane junctions: SUMO finds no route lane there and leaves the car off
+# the road, unseen by the traffic); 6 in none, the front bumper at most 1.83 m from the
+# reported lane's centre. Without bit 4 a car placed on a lane its class may not use (a
+# bus lane it swerves across, a tram track it turns from) is on no lane at all. The price
+# of leaving bit 1 off: a position nearer to an edge off the route than to any lane of the
+# route makes that edge the whole route; the path's hint and its staying on the route's
+# lanes (``max_path_offset_m``) keep that from happening.
+KEEP_ROUTE_MODE = 6
 NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0)
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
@@ -77,8 +88,8 @@ class SumoBackend(Protocol):
         """The vehicle's route (edge IDs)."""
 
     def add_vehicle_type(self, type_id: str, length: float, width: float,
-                         min_gap: float) -> None:
-        """A passenger-car type of this size (m)."""
+                         min_gap: float, vclass: str = "passenger") -> None:
+        """A vehicle type of this size (m) and SUMO vehicle class."""
 
     def add_vehicle(self, vehicle_id: str, edges: list[str], depart: float,
                     type_id: str) -> None:
@@ -167,9 +178,10 @@ class ApiBackend:
         return list(self.api.vehicle.getRoute(vehicle_id))
 
     def add_vehicle_type(self, type_id: str, length: float, width: float,
-                         min_gap: float) -> None:
+                         min_gap: float, vclass: str = "passenger") -> None:
         vt = self.api.vehicletype
         vt.copy("DEFAULT_VEHTYPE", type_id)
+        vt.setVehicleClass(type_id, vclass)
         vt.setLength(type_id, length)
         vt.setWidth(type_id, width)
         vt.setMinGap(type_id, min_gap)
@@ -196,7 +208,7 @@ class ApiBackend:
               edge: str, lane_index: int) -> None:
         fx, fy = cog_to_front_bumper(x, y, yaw, self.offset)
         self.api.vehicle.moveToXY(vehicle_id, edge, lane_index, fx, fy,
-                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_EXACT)
+                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_MODE)
         self.api.vehicle.setSpeed(vehicle_id, speed)
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:

@@ -111,7 +111,7 @@ def _search(net, origin, goal, vclass: str, turnarounds: bool) -> list[str]:
     """Shortest path (by edge length, Dijkstra) from edge ``origin`` to ``goal`` over
     connections ``vclass`` may use; without turnarounds (direction 't') unless asked."""
     best = {origin: origin.getLength()}
-    previous = {}
+    previous: dict = {}
     heap = [(origin.getLength(), origin.getID(), origin)]
     while heap:
         cost, _, edge = heapq.heappop(heap)
