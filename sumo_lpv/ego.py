@@ -58,9 +58,11 @@ def reference_path(net, route: list[str], params: VehicleParams, planner: Planne
     s, curvature = path.sharpest()
     if curvature > SHARP_TOLERANCE * limit:
         before, after = _edges_around(path, s)
+        full = MAX_CURVATURE_SHARE / limit
         raise RouteError(f"edge '{before}' to '{after}': a turn of {1 / curvature:.1f} m "
-                         f"radius, tighter than the car's {1 / limit:.1f} m, and the road is "
-                         f"not wide enough to round it out")
+                         f"radius, tighter than the {1 / limit:.1f} m the car keeps to "
+                         f"({full:.1f} m at full steering), on a road too narrow to round "
+                         f"it out")
     return path
 
 
