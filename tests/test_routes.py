@@ -137,3 +137,17 @@ def test_an_unusable_sumocfg_is_one_line_naming_the_key(tmp_path, body, key):
     with pytest.raises(SumocfgError, match=f"'{key}'") as info:
         read_sumocfg(cfg)
     assert "\n" not in str(info.value) and "c.sumocfg" in str(info.value)
+
+
+def test_a_sumocfg_gives_the_seed_and_window_unless_the_command_line_does(nets, tmp_path):
+    from sumo_lpv.config import load_scenario
+
+    cfg = tmp_path / "c.sumocfg"
+    cfg.write_text(f'<configuration><input><net-file value="{nets["bus"]}"/></input>'
+                   '<time><begin value="100"/><end value="400"/></time>'
+                   '<random_number><seed value="42"/></random_number></configuration>')
+    scenario = load_scenario(cfg)
+    assert (scenario.seed, scenario.duration, scenario.density) == (42, 300.0, 0.0)
+    assert scenario.sumocfg == cfg.resolve() and scenario.routes == ()
+    given = load_scenario(cfg, {"seed": 5, "duration": 60.0})
+    assert (given.seed, given.duration) == (5, 60.0)
