@@ -7,13 +7,15 @@ the same network, seed and traffic. Per route: completed, collisions, red lights
 complete, rows SUMO has the ego on no lane, the largest distance of the front bumper from
 the centre of the lane SUMO reports, how far the path leaves the lane centres; then the
 targets of issue 11 against the totals. A route refused at start (exit 2) is counted as
-refused for both, with the reason.
+refused, with the reason; each run is its own ``sumo-lpv run`` process.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
+import subprocess
 import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
@@ -51,20 +53,23 @@ def build(folder: Path) -> dict[str, Path]:
 
 
 def one_run(job: tuple[str, Path, int, str, Path]) -> dict:
-    from sumo_lpv.config import load_scenario
-    from sumo_lpv.run import execute
-    from sumo_lpv.sumo.network import RouteError
-
+    """One ``sumo-lpv run`` as a user runs it (its own process: a SUMO crash costs one row)."""
     name, net, seed, controller, out = job
     row = {"network": name, "seed": seed, "controller": controller}
-    try:
-        scenario = load_scenario(net, {"seed": seed, "controller": controller,
-                                       "duration": DURATION, "density": DENSITY,
-                                       "ego": {"min_route_length": 600.0},
-                                       "output": {"plots": False}})
-        summary = execute(scenario, out).summary
-    except RouteError as exc:
-        return {**row, "status": "refused", "reason": str(exc)}
+    out.mkdir(parents=True, exist_ok=True)
+    scenario = out / "scenario.toml"
+    scenario.write_text(f'network = "{net}"\nseed = {seed}\ncontroller = "{controller}"\n'
+                        f"duration = {DURATION}\ndensity = {DENSITY}\n"
+                        "[ego]\nmin_route_length = 600.0\n[output]\nplots = false\n")
+    done = subprocess.run([sys.executable, "-m", "sumo_lpv.cli", "run", str(scenario),
+                           "--out", str(out / "run"), "--quiet"],
+                          capture_output=True, text=True)
+    if done.returncode == 2:
+        return {**row, "status": "refused", "reason": done.stderr.strip()}
+    if done.returncode != 0 or not (out / "run" / "summary.json").is_file():
+        lines = done.stderr.strip().splitlines() or [f"exit code {done.returncode}"]
+        return {**row, "status": "error", "reason": lines[-1]}
+    summary = json.loads((out / "run" / "summary.json").read_text())
     keys = ("status", "collisions", "red_light_violations", "time_to_complete_s",
             "no_lane_steps", "max_lane_offset_m", "max_path_offset_m", "stuck_reason")
     return {**row, **{k: summary.get(k) for k in keys}}
@@ -89,18 +94,21 @@ def table(rows: list[dict]) -> None:
               f"{lpv.get('no_lane_steps')} | {fmt(lpv.get('max_lane_offset_m'), 2)} | "
               f"{fmt(lpv.get('max_path_offset_m'), 2)} |")
     for (net, seed), pair in sorted(by_route.items()):
-        if pair.get("lpv", {}).get("status") == "refused":
-            print(f"refused: {net} seed {seed}: {pair['lpv']['reason']}")
+        for r in pair.values():
+            if r["status"] in ("refused", "error"):
+                print(f"{r['status']}: {net} seed {seed} {r['controller']}: {r['reason']}")
     summarize(by_route)
 
 
 def summarize(by_route: dict) -> None:
-    pairs = [p for p in by_route.values() if p.get("lpv", {}).get("status") != "refused"]
+    pairs = [p for p in by_route.values()
+             if all(p.get(c, {}).get("status") not in (None, "refused", "error")
+                    for c in ("lpv", "sumo"))]
     sumo_done = [p for p in pairs if p["sumo"]["status"] == "completed"]
     both = [p for p in sumo_done if p["lpv"]["status"] == "completed"]
     ratios = [p["lpv"]["time_to_complete_s"] / p["sumo"]["time_to_complete_s"] for p in both]
     lpv = [p["lpv"] for p in pairs]
-    print(f"\nroutes driven {len(pairs)} (refused at start {len(by_route) - len(pairs)}); "
+    print(f"\nroutes driven {len(pairs)} (refused or failed {len(by_route) - len(pairs)}); "
           f"SUMO's driver completed {len(sumo_done)}, the LPV ego {len(both)} of those "
           f"(target all)")
     print(f"collisions {sum(r['collisions'] for r in lpv)} (target 0); red lights "

@@ -31,6 +31,12 @@ STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
+# the placement hint is the path's edge with no lane: SUMO maps the car onto the lane of
+# that edge nearest to it, the one it is on. With the path's planned lane as the hint,
+# SUMO kept the car on the planned lane while the path still ran beside it (after a
+# corner, during a lane change): 41 rows more than OFF_LANE from the reported lane's
+# centre on the default barcelona_grid run; with no lane hint, none
+ANY_LANE = -1
 
 
 def planner_limits(p: PlannerConfig, front: float = 0.0) -> PlannerLimits:
@@ -215,7 +221,7 @@ class EgoDriver(Ego):
         self.speed = speed
         edge, lane = path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
-        backend.place(self.vehicle_id, x, y, yaw, speed, edge, lane)
+        backend.place(self.vehicle_id, x, y, yaw, speed, edge, ANY_LANE)
         return self._record(rows, distance, light, sur)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,

@@ -29,7 +29,7 @@ SPEED_MODE_EXTERNAL = 32  # SUMO checks nothing; the controller owns the speed
 LANE_CHANGE_MODE_OFF = 0
 # moveToXY's keepRoute bits: 1 map onto the route's edges only, 2 keep the exact x, y
 # (lateral position too), 4 ignore the lane permissions when mapping. sumo-lpv uses 2 | 4
-# with the path's edge and lane as the hint, measured on the Berlin scenario (5 random
+# with the path's edge (and then lane) as the hint, measured on the Berlin scenario (5 random
 # passenger routes, seeds 2-6, 0.1 s rows): keepRoute 3 left the ego on no lane in 9 rows,
 # 7 in 99 rows (multi-lane junctions: SUMO finds no route lane there and leaves the car off
 # the road, unseen by the traffic); 6 in none, the front bumper at most 1.83 m from the
@@ -104,7 +104,7 @@ class SumoBackend(Protocol):
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
         """Put the vehicle's CoG at (x, y) [m] with ``yaw`` [rad] and ``speed`` [m/s]
-        (``edge``, ``lane_index``: where the path has it)."""
+        (``edge``, ``lane_index``: hints where the path has it; lane -1: any lane)."""
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
         """(x [m], y [m], yaw [rad], speed [m/s]) of the vehicle's CoG."""
