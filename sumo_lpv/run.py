@@ -281,10 +281,8 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
     while books.sim_time < end - 1e-9:
         record = ego.step(books.sim_time, dt)
         _book(books, record, writer)
-        if watch.update(books.sim_time, ego.s):
-            books.status, books.stuck_reason = "stuck", record.waiting_for
-            return
-        backend.step()
+        backend.step()  # every ending after a step: a placement left pending when SUMO
+        # closes stays with the vehicle ID in libsumo and blocks the next run's insertion
         books.sim_time = backend.time()
         books.vehicles.append(backend.vehicle_count())
         _count_collisions(backend, ego_id, books, books.sim_time)
@@ -301,6 +299,9 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
             return
         if ego.finished:
             books.status = "completed"
+            return
+        if watch.update(books.sim_time, ego.s):
+            books.status, books.stuck_reason = "stuck", record.waiting_for
             return
     books.status = "duration_reached"
 
@@ -363,7 +364,7 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "status": books.status,
         "error": books.error,
         "begin_s": session.begin if session is not None else 0.0,
-        "sim_time_s": books.sim_time - (session.begin if session is not None else 0.0),  # simulated in this run
+        "sim_time_s": books.sim_time - (session.begin if session is not None else 0.0),
         "wall_time_s": wall_time,
         "distance_m": books.distance,
         "route_length_m": session.path.length if session is not None else None,

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sumo_lpv.errors import SumocfgError
+from sumo_lpv.sumo.file_list import file_list
 
 
 @dataclass(frozen=True)
@@ -99,14 +100,14 @@ def read_sumocfg(path: Path) -> SumoConfiguration:
 
 
 def command_line(config: SumoConfiguration, options: dict[str, str],
-                 extra_routes: tuple[Path, ...] = ()) -> list[str]:
+                 extra_routes: tuple[Path, ...] = (), links: Path | None = None) -> list[str]:
     """SUMO's arguments: ``-c`` the file, then ``options`` (long names without dashes, their
     values win over the file's), and ``extra_routes`` loaded beside the file's route files
-    (one ``--route-files`` list: on the command line it replaces the file's)."""
+    (one ``--route-files`` list: on the command line it replaces the file's; paths holding
+    a comma are linked in ``links``)."""
     args = ["-c", str(config.path)]
     for name, value in options.items():
         args += [f"--{name}", value]
     if extra_routes:
-        routes = [*config.route_files, *extra_routes]
-        args += ["--route-files", ",".join(str(r) for r in routes)]
+        args += ["--route-files", file_list([*config.route_files, *extra_routes], links)]
     return args
