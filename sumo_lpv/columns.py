@@ -25,3 +25,17 @@ TRAJECTORY_COLUMNS = (*LOG_COLUMNS, *CONTEXT_COLUMNS)
 
 COLUMN = {name: index for index, name in enumerate(TRAJECTORY_COLUMNS)}
 """Index of each trajectory column in a row."""
+
+FLEET_COLUMNS = ("time_s", "vehicle_id", *TRACKING_COLUMNS, "edge", "lane",
+                 "lane_offset_m", "leader_gap_m")
+"""Columns of fleet_trajectory.parquet; ``lane_offset_m``: SUMO's lateral position of the
+front bumper from its lane's centre."""
+
+FLEET_SUMMARY_KEYS = (
+    "fleet_vehicles", "fleet_refused", "fleet_collisions", "fleet_red_light_violations",
+    "fleet_off_lane_steps", "fleet_rmse_lat_m", "fleet_max_abs_lat_m",
+    *(f"traffic_{group}_{figure}" for group in ("automated", "human")
+      for figure in ("trips", "unfinished", "mean_duration_s", "mean_time_loss_s",
+                     "mean_waiting_time_s", "mean_stops")),
+)
+"""The summary keys of a fleet and of the traffic (also results.csv columns of a study)."""

@@ -78,6 +78,20 @@ class OutputConfig:
 
 
 @dataclass(frozen=True)
+class FleetConfig:
+    """Background vehicles driven by a plant controller instead of SUMO's driver: a
+    ``share`` of them (each chosen by the seed) or the first ``count`` inserted."""
+
+    share: float = 0.0  # fraction of the background vehicles, 0..1
+    count: int = 0  # vehicles, instead of a share
+    controller: str = "lpv"  # a plant controller (not "sumo")
+
+    @property
+    def enabled(self) -> bool:
+        return self.share > 0 or self.count > 0
+
+
+@dataclass(frozen=True)
 class Scenario:
     """One run: a network, traffic, the ego and its controller."""
 
@@ -97,6 +111,7 @@ class Scenario:
     plant: PlantScale = field(default_factory=PlantScale)
     sensors: SensorNoise = field(default_factory=SensorNoise)
     actuators: ActuatorLimits = field(default_factory=ActuatorLimits)
+    fleet: FleetConfig = field(default_factory=FleetConfig)
 
     @property
     def robustness(self) -> Robustness:
@@ -123,7 +138,7 @@ def network_name(path: Path) -> str:
 
 _TABLES = {"ego": EgoConfig, "planner": PlannerConfig, "sumo": SumoConfig,
            "output": OutputConfig, "plant": PlantScale, "sensors": SensorNoise,
-           "actuators": ActuatorLimits}
+           "actuators": ActuatorLimits, "fleet": FleetConfig}
 _FIELD_TO_TOML = {"origin": "from", "destination": "to"}
 
 
@@ -217,6 +232,13 @@ def _validate(s: Scenario, source: str) -> None:
          "sumo.collision_action", "warn, none, teleport or remove", s.sumo.collision_action)
     need(s.output.log_rate in LOG_RATES, "output.log_rate", "outer or inner", s.output.log_rate)
     _validate_robustness(s, need)
+    need(0.0 <= s.fleet.share <= 1.0, "fleet.share", "between 0 and 1", s.fleet.share)
+    need(s.fleet.count >= 0, "fleet.count", ">= 0", s.fleet.count)
+    need(not (s.fleet.share > 0 and s.fleet.count > 0), "fleet.share",
+         "given alone, without fleet.count", s.fleet.share)
+    plant_controllers = [c for c in CONTROLLERS if c != "sumo"]
+    need(s.fleet.controller in plant_controllers, "fleet.controller",
+         f"one of {', '.join(plant_controllers)}", s.fleet.controller)
     need(s.network.is_file(), "network", "an existing .net.xml or .net.xml.gz file",
          str(s.network))
     for route in s.routes:

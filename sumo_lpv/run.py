@@ -26,6 +26,7 @@ from sumo_lpv.control.base import Controller
 from sumo_lpv.control.registry import make_controller
 from sumo_lpv.ego import Ego, EgoDriver, StepRecord, SumoDrivenEgo, reference_path
 from sumo_lpv.errors import RouteError, SimulationError, one_line
+from sumo_lpv.fleet import TRIPINFO, Fleet, fleet_summary
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.planning.progress import ProgressWatch
@@ -86,6 +87,7 @@ class _Session:
     body: BodyGeometry
     begin: float  # s, SUMO's clock at the start (a .sumocfg's begin, else 0)
     max_path_offset: float  # m, of the path from the centre-lines of the route's road
+    fleet: Fleet | None = None
 
 
 def resolve_route(scenario: Scenario, net,
@@ -167,6 +169,8 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
         raise
     finally:
         summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
+        summary.update(fleet_summary(session.fleet if session is not None else None, out_dir,
+                                     scenario.ego.vehicle_id))
         write_json(out_dir / "summary.json", summary)
     if scenario.output.plots and books.log:
         from sumo_lpv.plots import plot_run
@@ -226,6 +230,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     from sumo_lpv.sumo.network import path_offsets
     from sumo_lpv.sumo.sumocfg import read_sumocfg
     from sumo_lpv.sumo.traffic import random_traffic
+    from sumo_lpv.sumo.tripinfo import tripinfo_args
 
     design = load_design()
     params, body = design.settings.vehicle, BodyGeometry()
@@ -253,10 +258,13 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner",
                         robustness=scenario.robustness, seed=scenario.seed)
+    fleet = (Fleet(scenario, net, backend, params, body,
+                   design.settings.dynamic.sample_time_s, ego_id)
+             if scenario.fleet.enabled else None)
     args = (sumo_args(scenario, routes, links, begin)
-            + ssm_options(ego_id, out_dir / SSM_OUTPUT))
+            + ssm_options(ego_id, out_dir / SSM_OUTPUT) + tripinfo_args(out_dir / TRIPINFO))
     return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body,
-                    begin, float(offsets.max()))
+                    begin, float(offsets.max()), fleet)
 
 
 def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
@@ -280,6 +288,8 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
     watch = ProgressWatch(scenario.stuck_after)
     while books.sim_time < end - 1e-9:
         record = ego.step(books.sim_time, dt)
+        if session.fleet is not None:
+            session.fleet.step(books.sim_time, dt)
         _book(books, record, writer)
         backend.step()  # every ending after a step: a placement left pending when SUMO
         # closes stays with the vehicle ID in libsumo and blocks the next run's insertion

@@ -18,7 +18,8 @@ from sumo_lpv.errors import RunFolderError
 RUN_MARKERS = ("summary.json", "trajectory.csv")
 SSM_OUTPUT = "ssm.xml"  # SUMO's SSM device output of the ego
 RUN_OUTPUTS = ("summary.json", "summary.tmp", "trajectory.csv", "config.toml", SSM_OUTPUT,
-               "plots", "traffic")
+               "plots", "traffic", "tripinfo.xml", "fleet_trajectory.parquet",
+               "fleet_vehicles.csv")
 
 
 def holds_run(folder: Path) -> bool:

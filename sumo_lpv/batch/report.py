@@ -32,7 +32,20 @@ METRICS = (
     ("max_drac_mps2", "maximum DRAC [m/s^2]"),
     ("mean_vehicles", "vehicles in the network"),
 )
-GROUP_KEYS = ("controller", "density")
+TRAFFIC_METRICS = (
+    ("traffic_human_mean_time_loss_s", "time loss, human-driven [s]"),
+    ("traffic_automated_mean_time_loss_s", "time loss, automated [s]"),
+    ("traffic_human_mean_stops", "stops, human-driven"),
+    ("traffic_automated_mean_stops", "stops, automated"),
+    ("traffic_human_mean_duration_s", "trip duration, human-driven [s]"),
+    ("traffic_automated_mean_duration_s", "trip duration, automated [s]"),
+    ("traffic_human_mean_waiting_time_s", "waiting time, human-driven [s]"),
+    ("traffic_automated_mean_waiting_time_s", "waiting time, automated [s]"),
+    ("fleet_collisions", "collisions of fleet vehicles"),
+)
+"""Traffic-level figures (SUMO's tripinfo) of studies over ``fleet.share``."""
+SHARE = "fleet.share"
+GROUP_KEYS = ("controller", "density", SHARE)
 REQUIRED_COLUMNS = ("run", "status")  # what makes a results.csv one of ours
 
 
@@ -45,7 +58,7 @@ def aggregate(results: pd.DataFrame) -> pd.DataFrame:
         key = key if isinstance(key, tuple) else (key,)
         row = dict(zip(groups, key, strict=True))
         row["runs"] = len(frame)
-        for metric, _ in METRICS:
+        for metric, _ in (*METRICS, *TRAFFIC_METRICS):
             column = frame[metric] if metric in frame else pd.Series(dtype=float)
             values = pd.to_numeric(column, errors="coerce").dropna().astype(float)
             n = len(values)
@@ -58,12 +71,13 @@ def aggregate(results: pd.DataFrame) -> pd.DataFrame:
 
 def markdown(table: pd.DataFrame) -> str:
     """The aggregate as a Markdown table: mean +- 95 % half-width."""
-    keys = [k for k in ("controller", "density") if k in table.columns]
-    header = keys + ["runs"] + [label for _, label in METRICS]
+    keys = [k for k in GROUP_KEYS if k in table.columns]
+    metrics = (*METRICS, *TRAFFIC_METRICS) if SHARE in table.columns else METRICS
+    header = keys + ["runs"] + [label for _, label in metrics]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for _, row in table.iterrows():
         cells = [str(row[k]) for k in keys] + [str(int(row["runs"]))]
-        for metric, _ in METRICS:
+        for metric, _ in metrics:
             mean, half = row[metric], row[f"{metric}_ci95"]
             cells.append("-" if pd.isna(mean) else
                          f"{mean:.4g}" + ("" if pd.isna(half) else f" ± {half:.2g}"))
@@ -82,7 +96,9 @@ def write_report(study_dir: Path) -> list[Path]:
                           f"the runs of each group ({len(results)} runs, "
                           f"{int((results['status'] != 'ok').sum())} failed).\n\n"
                           + markdown(table))
-    if "density" in table.columns:
+    if SHARE in table.columns:
+        written += _plots_against_share(table, study_dir / "plots")
+    elif "density" in table.columns:
         plots = study_dir / "plots"
         plots.mkdir(exist_ok=True)
         for metric, label in METRICS:
@@ -99,4 +115,26 @@ def write_report(study_dir: Path) -> list[Path]:
             fig.savefig(path, dpi=100)
             plt.close(fig)
             written.append(path)
+    return written
+
+
+def _plots_against_share(table: pd.DataFrame, plots: Path) -> list[Path]:
+    """The traffic-level figures against the fleet's share, one line per density."""
+    plots.mkdir(exist_ok=True)
+    lines = table.groupby("density") if "density" in table.columns else [("", table)]
+    written = []
+    for metric, label in TRAFFIC_METRICS:
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for density, frame in lines:
+            frame = frame.sort_values(SHARE)
+            ax.errorbar(frame[SHARE], frame[metric], yerr=frame[f"{metric}_ci95"],
+                        marker="o", capsize=3, label=f"density {density}")
+        ax.set(xlabel="share of automated vehicles", ylabel=label,
+               title=f"{label} against share")
+        ax.legend()
+        fig.tight_layout()
+        path = plots / f"{metric}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
     return written

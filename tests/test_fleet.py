@@ -1,0 +1,135 @@
+"""A fleet of LPV-driven vehicles in SUMO on a small grid, its outputs and its studies."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from sumo_lpv.batch.report import write_report
+from sumo_lpv.batch.runner import run_study
+from sumo_lpv.batch.study import load_study
+from sumo_lpv.columns import FLEET_COLUMNS, FLEET_SUMMARY_KEYS
+from sumo_lpv.config import ConfigError, load_scenario
+from sumo_lpv.fleet import chosen
+from sumo_lpv.run import execute
+from sumo_lpv.sumo.tripinfo import traffic_figures
+
+DURATION = 200.0
+
+
+@pytest.fixture(scope="module")
+def fleet_run(networks, tmp_path_factory):
+    """grid3 at density 40 with a fleet of at most 5 vehicles."""
+    out = tmp_path_factory.mktemp("fleet")
+    scenario = load_scenario(networks["grid3"], {
+        "density": 40.0, "seed": 7, "duration": DURATION, "fleet": {"count": 5},
+        "output": {"plots": False}})
+    summary = execute(scenario, out).summary
+    return (summary, pd.read_parquet(out / "fleet_trajectory.parquet"),
+            pd.read_csv(out / "fleet_vehicles.csv"))
+
+
+@pytest.mark.slow
+def test_fleet_of_five_tracks_its_lanes_without_collision(fleet_run):
+    summary, trajectory, vehicles = fleet_run
+    assert tuple(trajectory.columns) == FLEET_COLUMNS
+    assert trajectory.groupby("time_s").size().max() == 5  # never more than the count
+    assert summary["collisions"] == 0 and summary["fleet_collisions"] == 0
+    assert (vehicles["collisions"] == 0).all()
+    # against its own reference path, which moves across smoothly in lane changes
+    assert trajectory["err_lat_m"].abs().max() < 0.1
+    # where SUMO has it on an edge's lane and the path is not changing lanes there,
+    # SUMO sees the front bumper on the lane's centre
+    steady = _away_from_lane_changes(trajectory)
+    assert len(steady) > 1000
+    assert steady["lane_offset_m"].abs().max() < 0.1
+    time_in_fleet = vehicles["left_s"].fillna(DURATION) - vehicles["joined_s"]
+    assert (vehicles["distance_m"] > 1.0 * time_in_fleet).all()  # none stood still
+
+
+@pytest.mark.slow
+def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
+    summary, trajectory, vehicles = fleet_run
+    assert summary["fleet_vehicles"] == len(vehicles) > 5
+    assert (vehicles["joined_s"] > 30).any()  # inserted later, joined then
+    left = vehicles[vehicles["left_because"] != "running"]
+    assert len(left) >= 3 and (left["left_s"] < DURATION - 20).all()
+    # a vehicle that left has no rows after it left; one that finished drove its route
+    last_row = trajectory.groupby("vehicle_id")["time_s"].max()
+    for _, v in left.iterrows():
+        assert last_row[v["vehicle_id"]] < v["left_s"]
+    finished = vehicles[vehicles["left_because"] == "finished"]
+    assert (finished["distance_m"] > finished["route_length_m"] - 10).all()
+    # SUMO's trip records: the fleet's finished trips are the automated ones
+    assert summary["traffic_automated_trips"] == len(finished)
+    assert summary["traffic_automated_mean_time_loss_s"] >= 0
+    assert summary["traffic_human_trips"] + summary["traffic_human_unfinished"] > 0
+
+
+def _away_from_lane_changes(trajectory: pd.DataFrame) -> pd.DataFrame:
+    """Rows on normal edges whose vehicle is on the same lane of the same edge for the
+    5 s before and after (no lane change, no junction near)."""
+    rows = []
+    for _, frame in trajectory.groupby("vehicle_id"):
+        key = frame["edge"] + "_" + frame["lane"].astype(str)
+        run = (key != key.shift()).cumsum()
+        t = frame["time_s"]
+        start = t.groupby(run).transform("min")
+        end = t.groupby(run).transform("max")
+        keep = (~frame["edge"].str.startswith(":")) & (t > start + 5) & (t < end - 5)
+        rows.append(frame[keep])
+    return pd.concat(rows)
+
+
+def test_share_chooses_by_seed_and_id():
+    ids = [f"bg{i}" for i in range(4000)]
+    picked = [chosen(i, 3, 0.3) for i in ids]
+    assert abs(np.mean(picked) - 0.3) < 0.03
+    assert picked == [chosen(i, 3, 0.3) for i in ids]  # the same seed, the same fleet
+    assert picked != [chosen(i, 4, 0.3) for i in ids]
+    assert not any(chosen(i, 3, 0.0) for i in ids) and all(chosen(i, 3, 1.0) for i in ids)
+
+
+@pytest.mark.parametrize("fleet, key", [({"share": 1.5}, "fleet.share"),
+                                        ({"count": -1}, "fleet.count"),
+                                        ({"share": 0.2, "count": 3}, "fleet.share"),
+                                        ({"controller": "sumo"}, "fleet.controller"),
+                                        ({"size": 3}, "fleet.size")])
+def test_bad_fleet_table_is_one_line_naming_the_key(fleet, key, networks):
+    with pytest.raises(ConfigError) as error:
+        load_scenario(networks["grid3"], {"fleet": fleet})
+    message = str(error.value)
+    assert f"'{key}'" in message and "\n" not in message
+
+
+def test_traffic_figures_are_summary_keys():
+    trips = pd.DataFrame({"id": ["a", "b", "ego"], "duration": [10.0, 20.0, 5.0],
+                          "timeLoss": [1.0, 3.0, 0.0], "waitingTime": [0.0, 2.0, 0.0],
+                          "waitingCount": [0.0, 1.0, 0.0], "arrived": [True, True, True]})
+    figures = traffic_figures(trips, {"a"}, exclude=("ego",))
+    assert set(figures) <= set(FLEET_SUMMARY_KEYS)
+    assert figures["traffic_automated_mean_duration_s"] == 10.0
+    assert figures["traffic_human_mean_time_loss_s"] == 3.0
+    assert figures["traffic_human_trips"] == 1
+
+
+@pytest.mark.slow
+def test_two_by_two_study_over_fleet_share_runs_and_reports(networks, tmp_path):
+    path = tmp_path / "study.toml"
+    path.write_text(f'network = "{networks["grid3"]}"\nname = "share"\nduration = 60.0\n'
+                    'density = 40.0\n[ego]\nmin_route_length = 300.0\n'
+                    '[vary]\n"fleet.share" = [0.0, 0.5]\nseed = [1, 2]\n')
+    out = tmp_path / "out"
+    rows = run_study(load_study(path), out, workers=2, progress=False)
+    assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
+    results = pd.read_csv(out / "results.csv")
+    with_fleet = results[results["fleet.share"] == 0.5]
+    assert (with_fleet["fleet_vehicles"] > 0).all()
+    assert (results[results["fleet.share"] == 0.0]["fleet_vehicles"].isna()).all()
+    assert results["traffic_human_trips"].notna().all()
+    written = write_report(out)
+    report = pd.read_csv(out / "report.csv")
+    assert sorted(report["fleet.share"]) == [0.0, 0.5]
+    assert (out / "plots" / "traffic_human_mean_time_loss_s.png") in written
+    assert "time loss, human-driven" in (out / "report.md").read_text()
