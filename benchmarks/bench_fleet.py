@@ -19,13 +19,13 @@ on; on a shared machine the figures are noisy.
 from __future__ import annotations
 
 import argparse
-import multiprocessing as mp
 import sys
 import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from bench_run import child
 from machine import describe
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,16 +53,6 @@ def fleet_run(count: int, duration: float, routes: str, out: str, queue) -> None
                "status": summary["status"],
                "ego_collisions": summary["collisions"],
                "fleet_collisions": summary.get("fleet_collisions", 0)})
-
-
-def child(target, *args) -> dict:
-    context = mp.get_context("spawn")
-    queue = context.Queue()
-    process = context.Process(target=target, args=(*args, queue))
-    process.start()
-    result = queue.get()
-    process.join()
-    return result
 
 
 def main() -> None:

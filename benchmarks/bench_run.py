@@ -126,6 +126,8 @@ def replay_run(until: float, routes: str, trajectory: str, queue) -> None:
 
 
 def child(target, *args) -> dict:
+    """``target(*args, queue)`` in a fresh process (one libsumo per process); what it puts
+    on the queue."""
     context = mp.get_context("spawn")
     queue = context.Queue()
     process = context.Process(target=target, args=(*args, queue))

@@ -99,38 +99,33 @@ def write_report(study_dir: Path) -> list[Path]:
     if SHARE in table.columns:
         written += _plots_against_share(table, study_dir / "plots")
     elif "density" in table.columns:
-        plots = study_dir / "plots"
-        plots.mkdir(exist_ok=True)
-        for metric, label in METRICS:
-            fig, ax = plt.subplots(figsize=(6, 4))
-            for controller, frame in table.groupby("controller"):
-                frame = frame.sort_values("density")
-                ax.errorbar(frame["density"], frame[metric], yerr=frame[f"{metric}_ci95"],
-                            marker="o", capsize=3, label=str(controller))
-            ax.set(xlabel="density [vehicles / h / km of lane]", ylabel=label,
-                   title=f"{label} against density")
-            ax.legend()
-            fig.tight_layout()
-            path = plots / f"{metric}.png"
-            fig.savefig(path, dpi=100)
-            plt.close(fig)
-            written.append(path)
+        written += _plot_lines(table.groupby("controller"), "density", METRICS,
+                               "density [vehicles / h / km of lane]", "density", str,
+                               study_dir / "plots")
     return written
 
 
 def _plots_against_share(table: pd.DataFrame, plots: Path) -> list[Path]:
     """The traffic-level figures against the fleet's share, one line per density."""
-    plots.mkdir(exist_ok=True)
     lines = table.groupby("density") if "density" in table.columns else [("", table)]
+    return _plot_lines(lines, SHARE, TRAFFIC_METRICS, "share of automated vehicles", "share",
+                       lambda density: f"density {density}", plots)
+
+
+def _plot_lines(lines, x: str, metrics, xlabel: str, against: str, label_of,
+                plots: Path) -> list[Path]:
+    """One figure per metric ("<metric> against <against>"): each (key, frame) of
+    ``lines`` as a line over column ``x`` with its 95 % interval, labelled
+    ``label_of(key)``; returns the files."""
+    plots.mkdir(exist_ok=True)
     written = []
-    for metric, label in TRAFFIC_METRICS:
+    for metric, label in metrics:
         fig, ax = plt.subplots(figsize=(6, 4))
-        for density, frame in lines:
-            frame = frame.sort_values(SHARE)
-            ax.errorbar(frame[SHARE], frame[metric], yerr=frame[f"{metric}_ci95"],
-                        marker="o", capsize=3, label=f"density {density}")
-        ax.set(xlabel="share of automated vehicles", ylabel=label,
-               title=f"{label} against share")
+        for key, frame in lines:
+            frame = frame.sort_values(x)
+            ax.errorbar(frame[x], frame[metric], yerr=frame[f"{metric}_ci95"], marker="o",
+                        capsize=3, label=label_of(key))
+        ax.set(xlabel=xlabel, ylabel=label, title=f"{label} against {against}")
         ax.legend()
         fig.tight_layout()
         path = plots / f"{metric}.png"
