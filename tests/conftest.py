@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import tempfile
 from pathlib import Path
@@ -45,6 +46,15 @@ def fresh_design() -> Design:
 @pytest.fixture(scope="session")
 def shipped_design() -> Design:
     return Design.load(SHIPPED_DESIGN)
+
+
+@pytest.fixture
+def own_signals():
+    """main() installs SIGTERM / SIGHUP handlers: give pytest its own back afterwards."""
+    saved = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
+    yield
+    for s, handler in saved.items():
+        signal.signal(s, handler)
 
 
 @pytest.fixture(scope="session")

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -222,15 +221,6 @@ HEADER = ("time_s,x_m,y_m,yaw_rad,speed_mps,slip_rad,yaw_rate_radps,force_n,stee
 
 def snapshot(folder: Path) -> dict[Path, bytes]:
     return {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
-
-
-@pytest.fixture
-def own_signals():
-    """main() installs SIGTERM / SIGHUP handlers: give pytest its own back afterwards."""
-    saved = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
-    yield
-    for s, handler in saved.items():
-        signal.signal(s, handler)
 
 
 def test_there_are_at_least_forty_bad_inputs():

@@ -33,14 +33,6 @@ def summary_of(folder: Path) -> dict:
     return json.loads((folder / "summary.json").read_text())
 
 
-@pytest.fixture
-def own_signals():
-    saved = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
-    yield
-    for s, handler in saved.items():
-        signal.signal(s, handler)
-
-
 def straight_run(networks, out: Path, *extra: str) -> int:
     return main(["run", str(networks["straight"]), "--ego-route", "AB,BC", "--duration", "15",
                  "--density", "0", "--out", str(out), *QUIET, *extra])
