@@ -65,3 +65,17 @@ def networks(tmp_path_factory):
     root = tmp_path_factory.mktemp("networks")
     return {name: getattr(sumo_networks, name)(root / name)
             for name in ("straight", "curve", "ring", "signalled", "grid3")}
+
+
+@pytest.fixture(scope="session")
+def nets(tmp_path_factory):
+    """The small networks of the city-driving and route tests, built once per session."""
+    import sumo_networks
+
+    root = tmp_path_factory.mktemp("city_nets")
+    return {"bus": sumo_networks.bus_lanes(root / "bus"),
+            "narrow": sumo_networks.dead_end(root / "narrow", 1),
+            "wide": sumo_networks.dead_end(root / "wide", 3),
+            "corner": sumo_networks.sharp_corner(root / "corner"),
+            "signals": sumo_networks.two_signals(root / "signals"),
+            "straight": sumo_networks.straight(root / "straight")}

@@ -9,8 +9,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
-import sumo_networks
 
 from sumo_lpv.config import load_scenario
 from sumo_lpv.run import execute
@@ -19,15 +17,6 @@ from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 FRONT = BodyGeometry().cog_to_front(VehicleParams())
 
 
-@pytest.fixture(scope="module")
-def nets(tmp_path_factory):
-    root = tmp_path_factory.mktemp("city_nets")
-    return {"bus": sumo_networks.bus_lanes(root / "bus"),
-            "narrow": sumo_networks.dead_end(root / "narrow", 1),
-            "wide": sumo_networks.dead_end(root / "wide", 3),
-            "corner": sumo_networks.sharp_corner(root / "corner"),
-            "signals": sumo_networks.two_signals(root / "signals"),
-            "straight": sumo_networks.straight(root / "straight")}
 
 
 def cli(*args) -> subprocess.CompletedProcess:

@@ -9,7 +9,6 @@ import math
 
 import numpy as np
 import pytest
-import sumo_networks
 
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.network import (
@@ -29,13 +28,6 @@ from sumo_lpv.vehicle import VehicleParams
 STEER_CURVATURE = math.tan(VehicleParams().max_steer) / VehicleParams().wheelbase  # 1/m
 
 
-@pytest.fixture(scope="module")
-def nets(tmp_path_factory):
-    root = tmp_path_factory.mktemp("route_nets")
-    return {"bus": sumo_networks.bus_lanes(root / "bus"),
-            "narrow": sumo_networks.dead_end(root / "narrow", 1),
-            "wide": sumo_networks.dead_end(root / "wide", 3),
-            "signals": sumo_networks.two_signals(root / "signals")}
 
 
 def smoothed(net, route) -> ReferencePath:
