@@ -18,6 +18,11 @@ LOG = """<?xml version="1.0" encoding="UTF-8"?>
         <maxDRAC time="127.00" position="-4.80,962.70" type="3" value="0.98" speed="0.00"/>
         <PET time="130.00" position="1,2" type="9" value="0.60" speed="3.0"/>
     </conflict>
+    <conflict begin="118.00" end="136.00" ego="bg20" foe="ego">
+        <minTTC time="122.00" position="620.48,560.62" type="3" value="1.77" speed="0.00"/>
+        <maxDRAC time="122.00" position="620.48,560.62" type="3" value="3.21" speed="0.00"/>
+        <PET time="NA" position="NA" type="NA" value="NA" speed="NA"/>
+    </conflict>
     <conflict begin="90.00" end="142.00" ego="bg20" foe="bg24">
         <minTTC time="112.00" position="620.48,560.62" type="3" value="0.10" speed="0.00"/>
         <maxDRAC time="110.00" position="620.50,560.64" type="3" value="9.41" speed="0.09"/>
@@ -31,7 +36,9 @@ def test_conflicts_of_the_ego_only_and_the_worst_of_each_measure(tmp_path):
     path = tmp_path / "ssm.xml"
     path.write_text(LOG)
     m = read_safety_measures(path, "ego")
-    assert m.conflicts == 2  # the third is between two other vehicles
+    # the third is bg20's own log of its encounter with the ego (counted once, by the
+    # ego's device), the fourth is between two other vehicles
+    assert m.conflicts == 2
     assert m.serious_conflicts == 1  # PET 0.6 s; TTC 1.77 s is above 1.5 s
     assert m.min_ttc_s == pytest.approx(1.77)
     assert m.min_pet_s == pytest.approx(0.60)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -155,6 +156,9 @@ def test_grid_with_traffic_completes_without_collision_and_repeats(networks, tmp
     first, _ = run(networks["grid3"], tmp_path / "a", density=40.0, seed=7, duration=400.0)
     assert first["route_completed"] and first["collisions"] == 0
     assert first["mean_vehicles"] > 3
+    # SSM: the ego alone carries the device, so every logged conflict is the ego's own
+    ssm = (tmp_path / "a" / "ssm.xml").read_text()
+    assert set(re.findall(r'<conflict [^>]*ego="([^"]*)"', ssm)) <= {"ego"}
     second, _ = run(networks["grid3"], tmp_path / "b", density=40.0, seed=7, duration=400.0)
     assert (tmp_path / "a" / "trajectory.csv").read_bytes() == \
         (tmp_path / "b" / "trajectory.csv").read_bytes()

@@ -22,8 +22,12 @@ SERIOUS_PET = 1.0  # s
 
 
 def ssm_options(vehicle_id: str, output: Path) -> list[str]:
-    """SUMO options that equip ``vehicle_id`` alone with the device, writing to ``output``."""
-    return ["--device.ssm.explicit", vehicle_id, "--device.ssm.deterministic", "true",
+    """SUMO options that equip ``vehicle_id`` alone with the device, writing to ``output``.
+
+    ``explicit`` alone: with ``--device.ssm.deterministic`` as well, SUMO 1.28 equips every
+    vehicle (measured on barcelona_grid at density 120: 527 equipped vehicles, each
+    conflict of the ego logged twice, and the whole run 3.6 times slower)."""
+    return ["--device.ssm.explicit", vehicle_id,
             "--device.ssm.measures", " ".join(THRESHOLDS),
             "--device.ssm.thresholds", " ".join(str(v) for v in THRESHOLDS.values()),
             "--device.ssm.file", str(output)]
@@ -40,8 +44,10 @@ class SafetyMeasures(NamedTuple):
 
 
 def read_safety_measures(output: Path, vehicle_id: str) -> SafetyMeasures:
-    """The measures of ``vehicle_id``'s conflicts in the SSM ``output`` file (as ego or foe);
-    no file (SUMO writes it when it closes) or no conflicts: zero counts."""
+    """The measures of the conflicts that ``vehicle_id``'s own device logged in the SSM
+    ``output`` file (where other vehicles carry the device too, e.g. by a user's .sumocfg,
+    their log of the same encounter is not counted twice); no file (SUMO writes it when it
+    closes) or no conflicts: zero counts."""
     ttc: list[float] = []
     pet: list[float] = []
     drac: list[float] = []
@@ -52,7 +58,7 @@ def read_safety_measures(output: Path, vehicle_id: str) -> SafetyMeasures:
     start = text.find("<SSMLog")
     if start >= 0:
         for conflict in ET.fromstring(text[start:]).iter("conflict"):
-            if vehicle_id not in (conflict.get("ego"), conflict.get("foe")):
+            if conflict.get("ego") != vehicle_id:
                 continue
             conflicts += 1
             t, p = _value(conflict, "minTTC"), _value(conflict, "PET")
