@@ -7,7 +7,8 @@ conflicts and serious conflicts (TTC < 1.5 s or PET < 1 s) per km driven, the lo
 and PET and the highest DRAC; then, per density, the LPV ego's completion and median time
 against SUMO's driver's on the same seeds. Issue 12's targets for lpv: 0 collisions;
 completion at 40-120 no lower than SUMO's driver's; median time within 15 %; fewer
-serious conflicts per km than SUMO's driver.
+serious conflicts per km than SUMO's driver. ``--study scenarios/safety_baselines.toml``
+runs lqr, stanley and pure-pursuit at density 120 on the same seeds (target: 0 collisions).
 """
 
 from __future__ import annotations
@@ -48,8 +49,11 @@ def per_group(results: pd.DataFrame) -> pd.DataFrame:
 
 
 def against_sumo(results: pd.DataFrame) -> pd.DataFrame:
-    """Per density: LPV against SUMO's driver on the seeds both ran."""
-    rows = []
+    """Per density: LPV against SUMO's driver on the seeds both ran (empty when the study
+    has not both)."""
+    rows: list[dict] = []
+    if not {"lpv", "sumo"} <= set(results["controller"]):
+        return pd.DataFrame(rows)
     for density, frame in results.groupby("density"):
         lpv = frame[frame["controller"] == "lpv"].set_index("seed")
         sumo = frame[frame["controller"] == "sumo"].set_index("seed")

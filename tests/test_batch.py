@@ -10,7 +10,7 @@ import pytest
 from sumo_lpv.batch.report import write_report
 from sumo_lpv.batch.runner import TIMING_KEYS, run_study
 from sumo_lpv.batch.study import load_study
-from sumo_lpv.config import ConfigError
+from sumo_lpv.config import ConfigError, load_scenario, read_toml
 
 
 def study_file(folder: Path, net: Path, vary: str) -> Path:
@@ -94,3 +94,16 @@ def test_study_needs_a_vary_table(tmp_path, networks):
     path.write_text(f'network = "{networks["grid3"]}"\n[vary]\ndensity = [10, -5]\n')
     with pytest.raises(ConfigError, match="density"):
         load_study(path)
+
+
+SHIPPED = sorted((Path(__file__).resolve().parents[1] / "scenarios").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+def test_every_shipped_scenario_and_study_file_loads(path):
+    """The files the README and the benchmarks name are valid as shipped: a study file
+    (with [vary]) checks every one of its runs, a scenario file its one scenario."""
+    if "vary" in read_toml(path):
+        assert load_study(path).runs
+    else:
+        assert load_scenario(path).network.exists()
