@@ -40,29 +40,31 @@ def cascade_loop(inner: InnerLoop) -> CascadeLoop:
 
 
 class FleetLoop:
-    """Slots of fleet vehicles and the one compiled call that advances them all."""
+    """Slots of fleet vehicles and the one compiled call that advances them all.
+
+    The slots live in a numba typed List that only cached compiled code touches
+    (``new_loops``, ``put_loop``): the typed List's own Python methods compile their
+    machine code in every process and are not cached (about 15 s on a loaded 2-core
+    machine for the first vehicles of a fleet)."""
 
     def __init__(self, steps: int, slots: int = 4) -> None:
         """``steps``: inner samples per call; ``slots``: the room to start with (it grows)."""
         self.steps = steps
         self.loops: List | None = None  # typed when the first vehicle comes
+        self.size = 0  # slots in ``loops``
         self.active = np.zeros(slots, dtype=np.bool_)
         self.distance = np.zeros(slots)  # m driven by each slot in the last call
         self._call: Callable[[int], None] | None = None
 
     def add(self, loop: CascadeLoop) -> int:
         """A new slot driving ``loop``; returns the slot."""
+        free = np.flatnonzero(~self.active[:self.size])
+        slot = int(free[0]) if len(free) else self.size
         if self.loops is None:
-            self.loops = List([loop])
-            slot = 0
+            self.loops = new_loops(loop)
         else:
-            free = np.flatnonzero(~self.active[:len(self.loops)])
-            if len(free):
-                slot = int(free[0])
-                self.loops[slot] = loop
-            else:
-                slot = len(self.loops)
-                self.loops.append(loop)
+            put_loop(self.loops, slot, loop)
+        self.size = max(self.size, slot + 1)
         if slot >= len(self.active):
             self.active = np.concatenate((self.active, np.zeros_like(self.active)))
             self.distance = np.concatenate((self.distance, np.zeros_like(self.distance)))
@@ -82,3 +84,20 @@ class FleetLoop:
             self._call = bind(drive_fleet, self.loops, self.active, self.distance,
                               per_call=(0,))
         self._call(self.steps)
+
+
+@njit(cache=True)
+def new_loops(loop):
+    """A typed List of one slot, ``loop``."""
+    loops = List()
+    loops.append(loop)
+    return loops
+
+
+@njit(cache=True)
+def put_loop(loops, slot, loop):
+    """``loop`` into ``slot`` of ``loops``: a free slot, or one more at the end."""
+    if slot == len(loops):
+        loops.append(loop)
+    else:
+        loops[slot] = loop

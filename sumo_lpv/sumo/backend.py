@@ -39,6 +39,13 @@ LANE_CHANGE_MODE_OFF = 0
 # route makes that edge the whole route; the path's hint and its staying on the route's
 # lanes (``max_path_offset_m``) keep that from happening.
 KEEP_ROUTE_MODE = 6
+# moveToXY's matchThreshold [m]: SUMO scores every lane within it (SUMO's default 100 m:
+# about 235 us per call on barcelona_grid, 2-core VM; 10 m: about 60 us). The lanes it
+# leaves out could not have won: SUMO weighs the distance by 0.5 / step (5 at 0.1 s) per
+# lane width (3.2 m, while any candidate is that far) against at most 1.55 for angle,
+# origID, route and edge together, so a lane 1 m farther than the nearest never wins, and
+# the car is within ``max_path_offset_m`` of its route's lanes
+MATCH_RADIUS = 10.0
 NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0)
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
@@ -208,7 +215,7 @@ class ApiBackend:
               edge: str, lane_index: int) -> None:
         fx, fy = cog_to_front_bumper(x, y, yaw, self.offset)
         self.api.vehicle.moveToXY(vehicle_id, edge, lane_index, fx, fy,
-                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_MODE)
+                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_MODE, MATCH_RADIUS)
         self.api.vehicle.setSpeed(vehicle_id, speed)
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
