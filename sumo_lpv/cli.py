@@ -204,9 +204,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     print(f"{status}: {s['distance_m']:.0f} m of {s['route_length_m']:.0f} m in "
           f"{s['sim_time_s']:.0f} s simulated ({s['wall_time_s']:.1f} s wall), RMSE speed "
           f"{_number(s['rmse_speed_mps'])} m/s, lateral {_number(s['rmse_lat_m'])} m, "
-          f"collisions {s['collisions']}, red-light violations {s['red_light_violations']} "
-          f"-> {out}")
+          f"collisions {s['collisions']}, red-light violations {s['red_light_violations']}"
+          f"{_junctions(s)} -> {out}")
     return 0
+
+
+def _junctions(s: dict) -> str:
+    """The junction decisions for the one-line result ("" where SUMO drove)."""
+    if s.get("junction_went") is None:
+        return ""
+    return (f", junctions went {s['junction_went']} yielded {s['junction_yielded']} "
+            f"waited inside {s['junction_waited_in_junction']} kept clear "
+            f"{s['junction_kept_clear']}")
 
 
 def _number(value: float | None) -> str:

@@ -15,6 +15,7 @@ from typing import NamedTuple
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller, body_frame_errors
 from sumo_lpv.inner_loop import InnerLoop
+from sumo_lpv.planning import junction
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
 from sumo_lpv.planning.progress import waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath, StopLine
@@ -112,7 +113,11 @@ class Ego(ABC):
         self.path = path
         self.params = params
         self.planner_config = planner
-        self.front = (body or BodyGeometry()).cog_to_front(params)
+        body = body or BodyGeometry()
+        self.front = body.cog_to_front(params)
+        self.length = body.length(params)  # m
+        self.width = body.width  # m
+        self.junction_counts: junction.DecisionCounts | None = None  # where it decides
         self.planner: LocalPlanner | None = None
         self.s = 0.0  # m, arc length of the CoG on the path
         self.speed = 0.0  # m/s, as last placed or reported
@@ -137,8 +142,9 @@ class Ego(ABC):
                             self.planner_config.horizon)
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
-                sur: Surroundings) -> StepRecord:
-        """The step's record; remembers ``light`` for the next red-light check."""
+                sur: Surroundings, yield_distance: float = float("inf")) -> StepRecord:
+        """The step's record; remembers ``light`` for the next red-light check
+        (``yield_distance``: m from the front bumper to where a junction stops it)."""
         passed_red = ran_red(self.backend, self._light, self.s + self.front)
         self._light = light
         no_lane = sur.lane_index < 0
@@ -146,15 +152,15 @@ class Ego(ABC):
         off_lane = offset > OFF_LANE and not sur.edge.startswith(":")
         reason = waiting_for(sur.leader_gap, sur.leader_speed,
                              light.distance if light else float("inf"),
-                             light.state if light else "", sur.yield_distance)
+                             light.state if light else "", yield_distance)
         return StepRecord(rows, distance, passed_red, off_lane, no_lane, offset, reason)
 
 
 def traffic_of(sur: Surroundings, light: SignalAhead | None,
                manoeuvres: bool = True) -> Traffic:
     """The planner's constraints from what SUMO reported and the signal ahead; without
-    ``manoeuvres``, only the leader and the light (no lane-change or yield constraints)."""
-    side = (sur.side_gap, sur.side_speed, sur.yield_distance) if manoeuvres else ()
+    ``manoeuvres``, only the leader and the light (no lane-change constraint)."""
+    side = (sur.side_gap, sur.side_speed) if manoeuvres else ()
     if light is None:
         return Traffic(sur.leader_gap, sur.leader_speed, float("inf"), "", "", *side)
     return Traffic(sur.leader_gap, sur.leader_speed, light.distance, light.state,
@@ -167,15 +173,19 @@ class EgoDriver(Ego):
     def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  controller: Controller, params: VehicleParams, planner: PlannerConfig,
                  body: BodyGeometry | None = None, log_inner: bool = False,
-                 robustness: Robustness | None = None, seed: int = 1) -> None:
+                 robustness: Robustness | None = None, seed: int = 1, net=None) -> None:
         """``robustness``: the true plant, its sensors and actuators (default: the model,
-        exact and immediate); ``seed`` seeds the sensor noise."""
+        exact and immediate); ``seed`` seeds the sensor noise; ``net``: the sumolib
+        network (default: read from the running SUMO's network file)."""
         super().__init__(backend, vehicle_id, path, params, planner, body)
         self.controller = controller
         self.log_inner = log_inner
         self.robustness = robustness or Robustness()
         self.seed = seed
         self._change_side = 0
+        self._net = net
+        self.junction_counts = junction.DecisionCounts()
+        self.junctions: JunctionsAhead | None = None
 
     def start(self, dt: float) -> tuple[LocalPlanner, BicyclePlant, InnerLoop]:
         """Take control of the (inserted) vehicle where SUMO put it, standing; SUMO steps
@@ -192,6 +202,7 @@ class EgoDriver(Ego):
         io = plant_io(self.robustness, self.params, h)
         reset_io(io, start, self.seed)
         self.planner = self._new_planner(h)
+        self.junctions = JunctionsAhead(self, self._net)
         self.inner = InnerLoop(self.planner, self.controller, self.plant, round(dt / h), io)
         return self.planner, self.plant, self.inner
 
@@ -205,7 +216,8 @@ class EgoDriver(Ego):
         sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
                                    self._change_side)
         light = self._signal()
-        planner.update(self.s, plant.x[3], traffic_of(sur, light))
+        traffic = self._traffic(sur, light)
+        planner.update(self.s, plant.x[3], traffic)
         steps = len(inner.log)
         distance = inner.run(steps)
         context = (sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
@@ -222,7 +234,19 @@ class EgoDriver(Ego):
         edge, lane = path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
         backend.place(self.vehicle_id, x, y, yaw, speed, edge, ANY_LANE)
-        return self._record(rows, distance, light, sur)
+        return self._record(rows, distance, light, sur, traffic.yield_distance)
+
+    def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
+        """``traffic_of`` with the stop the junctions ahead ask for (the planner stops
+        ``stop_line_margin`` before it: given that much further, the front bumper stops
+        at the waiting place itself)."""
+        traffic = traffic_of(sur, light)
+        if self.junctions is None:
+            return traffic
+        front = self.s + self.front
+        stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
+        return traffic._replace(
+            yield_distance=stop - front + self.planner_config.stop_line_margin)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:
@@ -237,6 +261,55 @@ class EgoDriver(Ego):
         if path_edge == edge and path_lane != lane:
             return 1 if path_lane > lane else -1
         return 0
+
+
+BINDING_MARGIN = 10.0  # m beyond its braking distance: a junction stop this near binds
+SLOW_ACCEL_SHARE = 0.75  # of max_accel, for the latest exit from a conflict area
+
+
+class JunctionsAhead:
+    """The junctions of an ego's path (``sumo.junctions``) and its decisions there
+    (``planning.junction``), counted in ``ego.junction_counts``."""
+
+    def __init__(self, ego: EgoDriver, net=None) -> None:
+        from sumo_lpv.sumo.junctions import JunctionObserver, crossings, network_of
+
+        self.ego = ego
+        net = net or network_of(ego.backend.network_file())
+        self.crossings = crossings(net, ego.path, ego.width)
+        self.observer = JunctionObserver(ego.backend, ego.vehicle_id)
+        p = ego.planner_config
+        self.limits = (p.max_accel, p.max_decel, p.emergency_decel, p.min_gap, p.horizon)
+        cap = ego.planner.cap if ego.planner is not None else ego.path.speed_limits
+        s = ego.path.path.s
+        self.caps = [float(cap[(s >= c.entry) & (s <= c.exit)].min(initial=cap.max()))
+                     for c in self.crossings]
+        self.next = 0  # the first crossing the ego has not left
+
+    def stop_at(self, front: float, speed: float, sur: Surroundings) -> float:
+        """Where the front bumper (now at arc length ``front`` [m], ``speed`` [m/s]) must
+        stop for the junctions ahead (m, inf: nowhere)."""
+        accel, decel, emergency, min_gap, horizon = self.limits
+        counts = self.ego.junction_counts
+        assert counts is not None
+        while (self.next < len(self.crossings)
+               and front - self.ego.length > self.crossings[self.next].exit):
+            counts.passed(self.crossings[self.next].key)
+            self.next += 1
+        me = junction.Ego(front, speed, self.ego.length, min_gap, emergency)
+        for crossing, cap in zip(self.crossings[self.next:], self.caps[self.next:],
+                                 strict=True):
+            if crossing.entry - front > horizon:
+                break
+            approach = self.observer.approach(crossing, front + sur.leader_gap,
+                                              sur.leader_speed)
+            go = junction.GoProfile(accel, SLOW_ACCEL_SHARE * accel, cap)
+            decision = junction.decide(me, approach, go)
+            if decision.stop_at < float("inf"):
+                if decision.stop_at - front <= speed * speed / (2 * decel) + BINDING_MARGIN:
+                    counts.asked(crossing.key, decision.kind)
+                return decision.stop_at
+        return float("inf")
 
 
 class SignalAhead(NamedTuple):

@@ -34,7 +34,7 @@ from sumo_lpv.config import Scenario
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import EgoDriver, reference_path, traffic_of
+from sumo_lpv.ego import EgoDriver, reference_path
 from sumo_lpv.fleet_loop import FleetLoop, cascade_loop
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
 from sumo_lpv.sumo.fleet_sumo import FleetSumo
@@ -68,7 +68,7 @@ class FleetDriver(EgoDriver):
                                              self._change_side)
         self.light = self._signal()
         self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
-                            traffic_of(self.sur, self.light))
+                            self._traffic(self.sur, self.light))
 
     def place(self, distance: float) -> tuple[bool, bool]:
         """Put the car where its plant is; (passed a red light, off its lane)."""

@@ -45,7 +45,8 @@ class AttachedEgo:
         net = read_net(Path(net_file or self.backend.network_file()).resolve())
         planner = planner or PlannerConfig()
         path = reference_path(net, self.backend.route(vehicle_id), params, planner)
-        self.driver = EgoDriver(self.backend, vehicle_id, path, driven, params, planner, body)
+        self.driver = EgoDriver(self.backend, vehicle_id, path, driven, params, planner, body,
+                                net=net)
         self.last: StepRecord | None = None
 
     @property

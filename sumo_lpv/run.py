@@ -29,6 +29,7 @@ from sumo_lpv.errors import RouteError, SimulationError, one_line
 from sumo_lpv.fleet import TRIPINFO, Fleet, fleet_summary
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
+from sumo_lpv.planning.junction import JUNCTION_DECISIONS
 from sumo_lpv.planning.progress import ProgressWatch
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run_folder import SSM_OUTPUT, check_folder, claim_folder
@@ -257,7 +258,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     else:
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner",
-                        robustness=scenario.robustness, seed=scenario.seed)
+                        robustness=scenario.robustness, seed=scenario.seed, net=net)
     fleet = (Fleet(scenario, net, backend, params, body,
                    design.settings.dynamic.sample_time_s, ego_id)
              if scenario.fleet.enabled else None)
@@ -404,7 +405,15 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "rms_jerk_mps3": rms(jerk),
         "design_key": controller.design_key if controller else None,
         **_safety_summary(scenario, session),
+        **_junction_summary(session),
     }
+
+
+def _junction_summary(session: _Session | None) -> dict:
+    """The ego's junction decisions (``planning.junction``); None where SUMO drove."""
+    counts = session.ego.junction_counts if session is not None else None
+    return {f"junction_{kind}": counts.counts[kind] if counts is not None else None
+            for kind in JUNCTION_DECISIONS}
 
 
 def _safety_summary(scenario: Scenario, session: _Session | None) -> dict:

@@ -141,3 +141,17 @@ def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
     return _netconvert(folder, "two_signals", nodes, edges, "--no-turnarounds", "true",
                        "--tllogic-files", "two_signals.tll.xml", "--junctions.corner-detail",
                        "0", "--no-internal-links", "false")
+
+
+def crossroads(folder: Path) -> Path:
+    """A priority crossroads C of one-lane roads, 200 m arms: W<->C<->E the major road,
+    N<->C<->S the minor one (it yields); a left turn W->C->N waits for the oncoming E->W
+    traffic at its internal stop."""
+    arms = (("W", -200, 0), ("E", 200, 0), ("N", 0, 200), ("S", 0, -200))
+    nodes = '<node id="C" x="0" y="0" type="priority"/>\n' + "\n".join(
+        f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in arms)
+    edges = "\n".join(
+        f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89" '
+        f'priority="{2 if "W" in a + b or "E" in a + b else 1}"/>'
+        for n, _, _ in arms for a, b in ((n, "C"), ("C", n)))
+    return _netconvert(folder, "crossroads", nodes, edges, "--no-turnarounds", "true")

@@ -30,6 +30,10 @@ METRICS = (
     ("min_ttc_s", "minimum TTC [s]"),
     ("min_pet_s", "minimum PET [s]"),
     ("max_drac_mps2", "maximum DRAC [m/s^2]"),
+    ("junction_went", "junctions crossed without a stop"),
+    ("junction_yielded", "junctions yielded at (before the entry)"),
+    ("junction_waited_in_junction", "junctions waited in (internal stop)"),
+    ("junction_kept_clear", "junctions kept clear (queue beyond)"),
     ("mean_vehicles", "vehicles in the network"),
 )
 TRAFFIC_METRICS = (

@@ -21,6 +21,7 @@ from pathlib import Path
 from sumo_lpv.batch.study import RunSpec, Study
 from sumo_lpv.columns import FLEET_SUMMARY_KEYS
 from sumo_lpv.errors import SchedulerError, one_line
+from sumo_lpv.planning.junction import JUNCTION_DECISIONS
 
 DONE_STATUSES = ("completed", "duration_reached", "ego_removed")
 SUMMARY_KEYS = (
@@ -30,7 +31,7 @@ SUMMARY_KEYS = (
     "red_light_violations", "teleports", "off_lane_steps", "saturated_steps",
     "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3", "ssm_conflicts",
     "ssm_serious_conflicts", "min_ttc_s", "min_pet_s", "max_drac_mps2",
-    *FLEET_SUMMARY_KEYS,
+    *(f"junction_{kind}" for kind in JUNCTION_DECISIONS), *FLEET_SUMMARY_KEYS,
 )
 TIMING_KEYS = ("wall_time_s",)
 CONNECT_TIMEOUT_S = 3  # a scheduler that does not answer within this is unreachable

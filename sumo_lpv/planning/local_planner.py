@@ -187,7 +187,7 @@ class LocalPlanner:
         self.dt = dt
         self.car = np.array([s0, 0.0, 0.0])
         self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel])
-        cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
+        self.cap = cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
         self._stop_for_light = ""  # light we decided to stop for
         plan = PlanState(self.car, self.target, path.path.s, cap, limits, self.end)
         self._plan = bind(plan_target, plan, per_call=(_NO_CONDITIONS,))

@@ -50,8 +50,6 @@ NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
-YIELD_WINDOW = 4.0  # s: a priority foe arriving within this is waited for ...
-CONFLICT_WINDOW = 8.0  # s: ... at a conflict the ego reaches within this
 
 
 class Surroundings(NamedTuple):
@@ -65,8 +63,17 @@ class Surroundings(NamedTuple):
     leader_speed: float  # m/s
     side_gap: float = float("inf")  # m, to the leader on the lane the ego changes to
     side_speed: float = 0.0  # m/s
-    yield_distance: float = float("inf")  # m, front bumper to the conflict point of a
-    # priority foe that arrives there within YIELD_WINDOW
+
+
+class LaneVehicle(NamedTuple):
+    """A vehicle on a lane, as a junction foe (``sumo.junctions``)."""
+
+    vehicle_id: str
+    to_lane_end: float  # m, front bumper to the lane's end
+    speed: float  # m/s
+    accel: float  # m/s^2
+    length: float  # m
+    next_edges: tuple[str, ...]  # the next two edges of its route
 
 
 class SumoBackend(Protocol):
@@ -120,6 +127,9 @@ class SumoBackend(Protocol):
                      change_side: int = 0) -> Surroundings:
         """What the vehicle's planner needs within ``look_ahead`` m."""
 
+    def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
+        """The vehicles on a lane now."""
+
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
 
@@ -151,6 +161,7 @@ class ApiBackend:
         self.gui = gui
         self.offset = cog_to_front
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
+        self._lane_lengths: dict[str, float] = {}  # m
 
     def start(self, args: list[str]) -> None:
         """Start SUMO; SimulationError with SUMO's own words when it refuses."""
@@ -227,7 +238,7 @@ class ApiBackend:
 
     def surroundings(self, vehicle_id: str, look_ahead: float,
                      change_side: int = 0) -> Surroundings:
-        """Leader, priority foes and, when ``change_side`` is +1 (left) or -1 (right), the
+        """Leader and, when ``change_side`` is +1 (left) or -1 (right), the
         nearest leader on that neighbouring lane (its gap is negative when alongside)."""
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
@@ -239,21 +250,12 @@ class ApiBackend:
         side_gap, side_speed = float("inf"), 0.0
         if change_side:
             side_gap, side_speed = self._target_lane_constraint(vehicle_id, change_side)
-        yield_distance = float("inf")
-        foes = v.getJunctionFoes(vehicle_id, look_ahead)
-        if foes:
-            speed = max(float(v.getSpeed(vehicle_id)), 0.5)
-            for foe, ego_dist, foe_dist, _, _, _, _, ego_response, _ in foes:
-                if (ego_response and 0.0 < ego_dist < yield_distance
-                        and foe_dist / max(float(v.getSpeed(foe)), 0.5) < YIELD_WINDOW
-                        and ego_dist / speed < CONFLICT_WINDOW):
-                    yield_distance = float(ego_dist)
         edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")  # lane IDs are edge_index
         return Surroundings(
             edge=edge, lane_index=int(lane) if lane else -1,
             lateral_offset=float(v.getLateralLanePosition(vehicle_id)),
             leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed,
-            side_gap=side_gap, side_speed=side_speed, yield_distance=yield_distance,
+            side_gap=side_gap, side_speed=side_speed,
         )
 
     def _target_lane_constraint(self, vehicle_id: str, side: int) -> tuple[float, float]:
@@ -284,6 +286,21 @@ class ApiBackend:
         if gap is None:
             gap = self._min_gaps[vehicle_id] = float(self.api.vehicle.getMinGap(vehicle_id))
         return gap
+
+    def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
+        """The vehicles on a lane now, with their lane position as the distance to its end
+        (SUMO's positions are the front bumper's)."""
+        v = self.api.vehicle
+        length = self._lane_lengths.get(lane_id)
+        if length is None:
+            length = self._lane_lengths[lane_id] = float(self.api.lane.getLength(lane_id))
+        found = []
+        for other in self.api.lane.getLastStepVehicleIDs(lane_id):
+            route, k = v.getRoute(other), v.getRouteIndex(other)
+            found.append(LaneVehicle(other, length - float(v.getLanePosition(other)),
+                                     float(v.getSpeed(other)), float(v.getAcceleration(other)),
+                                     float(v.getLength(other)), tuple(route[k + 1:k + 3])))
+        return found
 
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""

@@ -1,0 +1,235 @@
+"""Right of way at junctions by conflict areas: gap acceptance with a commit point.
+
+A junction on the ego's path is a list of conflict areas, each a stretch [enter, exit] of
+the ego's path (arc length, m) that a foe lane crosses or merges into, with the foes that
+approach it. The ego's occupancy of an area is the time from its front bumper reaching
+``enter`` to its rear bumper leaving ``exit`` if it drove on now (accelerating with
+``GoProfile``); a foe's is from its earliest arrival (accelerating with ``FOE_ACCEL`` up to
+``FOE_SPEED_FACTOR`` times its lane's limit) to its exit at no more than its present speed.
+An area is free when, for every foe that counts, the two windows are ``GAP_MARGIN`` s apart.
+
+Foes that count: those with priority over the ego, and those that must yield to it but
+are not visibly going to stop. A foe that a red or amber light stops does so whether it
+sees the ego or not: it is trusted when braking and needing no more than ``FOE_MAX_DECEL``
+(or needing no more than ``FOE_PLAIN_DECEL``). A foe that yields by the road's priority
+only does so if it notices the ego, which SUMO's drivers do not always do for a moveToXY
+ego (``sumo.junctions``): it is trusted only while it needs no more than
+``FOE_PLAIN_DECEL`` to stop before the area, braking or not (its braking may be for its
+own leader).
+
+Waiting places: the junction's entry (the stop line) and SUMO's internal stops on the ego's
+link (where a left turn waits for the oncoming traffic), each moved back to stand clear of
+the areas of the links that have priority over the ego; inside the areas of links that
+must yield to it the car may stand, as SUMO's own left-turners do. The ego may pass a
+waiting place only when every area up to the next waiting place is free; once it cannot
+stop before a waiting place (``emergency_decel``) it is committed to the areas behind it.
+Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
+less than its length and minimum gap behind the junction's exit.
+
+Everything is in SI units; no SUMO here (see ``sumo.junctions`` for the network side).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+GAP_MARGIN = 1.5  # s between the ego's and a foe's occupancy of an area
+FOE_ACCEL = 2.6  # m/s^2, a foe's acceleration for its earliest arrival (SUMO's car default)
+FOE_SPEED_FACTOR = 1.2  # a foe may drive this much over its lane's limit
+FOE_MIN_SPEED = 1.0  # m/s: a foe's exit is never counted faster than this
+FOE_PLAIN_DECEL = 1.0  # m/s^2: a yielding foe not braking yet stops if it needs no more
+FOE_MAX_DECEL = 4.0  # m/s^2: a braking yielding foe stops if it needs no more than this
+FOE_BRAKING = -0.5  # m/s^2: a foe with less acceleration than this is braking
+SPOT_MARGIN = 0.5  # m between a waiting car and the conflict areas around it
+STOP_TOLERANCE = 0.3  # m a standing car may be past its waiting place (tracking)
+KEEP_CLEAR_SPEED = 2.0  # m/s: a leader slower than this beyond the junction is queued
+
+
+class GoProfile(NamedTuple):
+    """How the ego would cross if it went now: ``accel`` [m/s^2] for its earliest entry,
+    ``slow_accel`` [m/s^2] for its latest exit, up to ``cap`` [m/s]."""
+
+    accel: float
+    slow_accel: float
+    cap: float
+
+
+class Foe(NamedTuple):
+    """A vehicle approaching one conflict area, along its own way."""
+
+    to_enter: float  # m, front bumper to the area's start (<= 0: inside or past it)
+    to_exit: float  # m, front bumper to where its rear leaves the area
+    speed: float  # m/s
+    accel: float  # m/s^2, now
+    lane_speed: float  # m/s, its lane's limit
+    must_yield: bool  # the ego has priority over it (road priority or its light)
+    for_signal: bool = False  # ... and it is its light (red, amber) that stops it
+
+
+class Area(NamedTuple):
+    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses."""
+
+    enter: float
+    exit: float
+    foes: tuple[Foe, ...] = ()
+
+
+class Approach(NamedTuple):
+    """One junction as the ego approaches it: the path's entry and exit of the junction
+    (m), its conflict areas, the leader's rear (m, inf: none) and speed [m/s] for
+    keep-clear, the internal stops (m) and, per area, whether its link has priority."""
+
+    entry: float
+    exit: float
+    areas: tuple[Area, ...]
+    leader_rear: float = math.inf
+    leader_speed: float = 0.0
+    stops: tuple[float, ...] = ()
+    priority: tuple[bool, ...] = ()  # per area; missing: True
+
+
+class Ego(NamedTuple):
+    """The ego: front bumper at ``front`` (m, path arc length), ``speed`` [m/s], its
+    ``length`` [m] and minimum gap [m], its braking limit [m/s^2]."""
+
+    front: float
+    speed: float
+    length: float
+    min_gap: float
+    emergency_decel: float
+
+
+GO, YIELD, WAIT_INSIDE, KEEP_CLEAR = "went", "yielded", "waited_in_junction", "kept_clear"
+JUNCTION_DECISIONS = (GO, YIELD, WAIT_INSIDE, KEEP_CLEAR)
+
+
+class Decision(NamedTuple):
+    """Where to stop (m, path arc length of the front bumper; inf: go) and why."""
+
+    stop_at: float = math.inf
+    kind: str = GO
+
+
+def time_to(distance: float, speed: float, accel: float, cap: float) -> float:
+    """s to cover ``distance`` m from ``speed`` accelerating with ``accel`` up to ``cap``."""
+    if distance <= 0.0:
+        return 0.0
+    speed = min(speed, cap)
+    if accel <= 0.0:
+        return distance / max(speed, 1e-6)
+    ramp = (cap * cap - speed * speed) / (2.0 * accel)
+    if distance <= ramp:
+        return (math.sqrt(speed * speed + 2.0 * accel * distance) - speed) / accel
+    return (cap - speed) / accel + (distance - ramp) / cap
+
+
+def ego_window(ego: Ego, area: Area, go: GoProfile) -> tuple[float, float]:
+    """(entry, exit) s of the ego's whole body in ``area`` if it goes now."""
+    t_in = time_to(area.enter - ego.front, ego.speed, go.accel, go.cap)
+    t_out = time_to(area.exit + ego.length - ego.front, ego.speed, go.slow_accel, go.cap)
+    return t_in, t_out
+
+
+def foe_window(foe: Foe) -> tuple[float, float]:
+    """(earliest entry, latest exit) s of a foe; exit inf when it stands in the area."""
+    fast = max(foe.speed, FOE_SPEED_FACTOR * foe.lane_speed)
+    t_in = time_to(foe.to_enter, foe.speed, FOE_ACCEL, fast)
+    if foe.to_exit <= 0.0:
+        return t_in, 0.0
+    if foe.speed < FOE_MIN_SPEED:
+        return t_in, math.inf
+    return t_in, foe.to_exit / foe.speed
+
+
+def will_stop(foe: Foe) -> bool:
+    """A foe that must yield will visibly stop before the area (see module doc)."""
+    if not foe.must_yield or foe.to_enter <= 0.0:
+        return False
+    needed = foe.speed * foe.speed / (2.0 * foe.to_enter)
+    if foe.for_signal and foe.accel < FOE_BRAKING:
+        return needed <= FOE_MAX_DECEL
+    return needed <= FOE_PLAIN_DECEL
+
+
+def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
+    """No counting foe occupies ``area`` within GAP_MARGIN of the ego's passage."""
+    t_in, t_out = ego_window(ego, area, go)
+    for foe in area.foes:
+        if will_stop(foe):
+            continue
+        f_in, f_out = foe_window(foe)
+        if not (t_out + GAP_MARGIN <= f_in or f_out + GAP_MARGIN <= t_in):
+            return False
+    return True
+
+
+def waiting_spots(approach: Approach) -> list[float]:
+    """Front-bumper positions (m) where the car can wait: the junction's entry, then each
+    internal stop, moved back before the first area of a link with priority beyond it
+    (dropped when that leaves it at the entry)."""
+    spots = [approach.entry]
+    priority = approach.priority or (True,) * len(approach.areas)
+    for stop in approach.stops:
+        spot = stop - SPOT_MARGIN
+        ranked = sorted(zip(approach.areas, priority, strict=True), reverse=True)
+        for area, first in ranked:  # from the farthest back
+            if first and area.exit > spot > area.enter - SPOT_MARGIN:
+                spot = area.enter - SPOT_MARGIN
+        if spot > spots[-1] + SPOT_MARGIN:
+            spots.append(spot)
+    return spots
+
+
+def can_stop(ego: Ego, at: float) -> bool:
+    """The ego can stop its front bumper at ``at`` (m) with its braking limit (the
+    planner's own test; a standing car up to STOP_TOLERANCE m past it counts)."""
+    room = at - ego.front
+    return (room > -STOP_TOLERANCE
+            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * max(room, 1e-3))
+
+
+def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
+    """Where the ego must wait for this junction, if anywhere (see the module doc)."""
+    spots = waiting_spots(approach)
+    if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
+        return Decision(approach.entry, KEEP_CLEAR)
+    for k, spot in enumerate(spots):
+        end = spots[k + 1] if k + 1 < len(spots) else math.inf
+        stretch = [a for a in approach.areas if spot <= a.enter < end
+                   and a.exit + ego.length > ego.front]
+        if not can_stop(ego, spot):
+            continue  # committed: it crosses what lies before the next spot
+        if not all(area_free(ego, a, go) for a in stretch):
+            return Decision(spot, YIELD if k == 0 else WAIT_INSIDE)
+    return Decision()
+
+
+def _queued_beyond(ego: Ego, approach: Approach) -> bool:
+    """The leader stands (nearly) less than a car's room beyond the junction's exit."""
+    room = approach.leader_rear - approach.exit
+    return (approach.leader_speed < KEEP_CLEAR_SPEED and approach.leader_rear > approach.entry
+            and room < ego.length + ego.min_gap)
+
+
+@dataclass
+class DecisionCounts:
+    """Junction decisions of a run, each junction counted once per kind that happened
+    there while it bound the ego (``went``: crossed without a stop asked)."""
+
+    counts: dict[str, int] = field(
+        default_factory=lambda: dict.fromkeys(JUNCTION_DECISIONS, 0))
+    _seen: dict[str, set[str]] = field(default_factory=dict)
+
+    def asked(self, junction: str, kind: str) -> None:
+        """A stop of ``kind`` was asked before ``junction`` and bound the ego."""
+        kinds = self._seen.setdefault(junction, set())
+        if kind not in kinds:
+            kinds.add(kind)
+            self.counts[kind] += 1
+
+    def passed(self, junction: str) -> None:
+        """The ego left ``junction``: ``went`` if nothing stopped it there."""
+        if not self._seen.pop(junction, None):
+            self.counts[GO] += 1

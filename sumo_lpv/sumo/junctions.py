@@ -1,0 +1,231 @@
+"""The junctions of the ego's path as conflict areas, from the network, and the foes that
+approach them, from SUMO (for ``planning.junction``, which decides).
+
+Why the network's data and not ``vehicle.getJunctionFoes``: SUMO's foe list is built from
+the approach information each SUMO-driven vehicle registers before a junction; a vehicle
+placed with moveToXY does not register it the same way (eclipse-sumo/sumo issues 6140 and
+6152: foes ignore a moveToXY ego when a light turns green), the list only covers foes SUMO
+itself already knows of, and libsumo segfaults inside getJunctionFoes on one netgenerate
+spider route (benchmarks/bench_parity.py). The network file says all the ego needs, once:
+which links of a junction are foes and which one yields (the junction's ``<request>``
+foes/response bits, read by sumolib), and where their internal lanes cross or merge with
+the ego's own path (their shapes). At run time only lane occupancy, positions, speeds,
+routes and signal states are read, which every vehicle has, remote-controlled or not.
+
+A conflict area is the stretch of the ego's path whose points come within half the ego's
+width plus half the foe lane's width of the foe link's internal lanes; the foe's side of it
+is the stretch of its internal lanes nearest to those points. Foes are watched on the foe
+link's internal lanes, its incoming lane and the lanes feeding that one, each counted only
+when its route takes it over that link.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import NamedTuple
+
+import numpy as np
+import shapely
+
+from sumo_lpv.planning.junction import Approach, Area, Foe
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.sumo.backend import LaneVehicle, SumoBackend
+
+STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
+
+
+class Watch(NamedTuple):
+    """A lane where foes of one area come from: ``offset`` m from the lane's end to the
+    foe's side of the area, and the edges its route must take next (none: any)."""
+
+    lane: str
+    offset: float
+    then: tuple[str, ...]
+
+
+class Conflict(NamedTuple):
+    """One foe link's area on the ego's path (m, path arc length) and where its foes are."""
+
+    enter: float
+    exit: float
+    foe_length: float  # m, of the area along the foe's way
+    watches: tuple[Watch, ...]
+    lane_speed: float  # m/s, of the foe's incoming lane
+    signal: tuple[str, int] | None  # the foe link's (signal, link index)
+    foe_yields: bool  # by the junction's response bits, signals aside
+
+
+class Crossing(NamedTuple):
+    """A junction on the path: ``key`` (junction ID and path arc), the path's entry and
+    exit (m), the ego link's signal, the conflict areas and SUMO's internal stops on the
+    ego's link (m: where its internal lane is split, e.g. a left turn's waiting place)."""
+
+    key: str
+    entry: float
+    exit: float
+    signal: tuple[str, int] | None
+    conflicts: tuple[Conflict, ...]
+    stops: tuple[float, ...] = ()
+
+
+def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
+    """The junctions of ``path`` with their conflict areas (sumolib network ``net``)."""
+    s = path.path.s
+    labels = [path.label(float(v)) for v in s]
+    inside = np.array([edge.startswith(":") for edge, _ in labels])
+    found = []
+    k = 0
+    while k < len(s):
+        if not inside[k]:
+            k += 1
+            continue
+        j = k
+        while j < len(s) and inside[j]:
+            j += 1
+        if k > 0 and j < len(s):
+            crossing = _crossing(net, path, labels, k, j, ego_width)
+            if crossing is not None:
+                found.append(crossing)
+        k = j
+    return found
+
+
+def _crossing(net, path: ReferencePath, labels, k: int, j: int,
+              ego_width: float) -> Crossing | None:
+    """The junction whose internal lanes the path points k..j-1 follow."""
+    node = net.getEdge(labels[k - 1][0]).getToNode()
+    via = "{}_{}".format(*labels[k])
+    conns = node.getConnections()
+    ego = next((c for c in conns if c.getViaLaneID() == via), None)
+    if ego is None or not node.hasFoes():
+        return None
+    ego_index = node.getLinkIndex(ego)
+    xy = np.column_stack((path.path.x[k:j], path.path.y[k:j]))
+    points = shapely.points(xy)
+    s = path.path.s[k:j]
+    conflicts = []
+    for foe in conns:
+        index = node.getLinkIndex(foe)
+        if index < 0 or not foe.getViaLaneID() or not node.areFoes(ego_index, index):
+            continue
+        conflict = _conflict(net, node, ego, foe, points, s, ego_width)
+        if conflict is not None:
+            conflicts.append(conflict)
+    entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
+    splits = [float(s[i]) for i in range(1, j - k) if labels[k + i] != labels[k + i - 1]]
+    return Crossing(f"{node.getID()}@{entry:.0f}", entry, exit_, _signal(ego),
+                    tuple(conflicts), tuple(splits))
+
+
+def _conflict(net, node, ego, foe, points, s: np.ndarray, ego_width: float) -> Conflict | None:
+    lanes = via_lanes(net, foe)
+    line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
+    width = lanes[0].getWidth()
+    near = shapely.distance(points, line) < 0.5 * (ego_width + width)
+    if not near.any():
+        return None
+    along = shapely.line_locate_point(line, points[near])
+    foe_enter, foe_exit = float(along.min()), float(along.max())
+    watches = []
+    start = 0.0
+    for lane in lanes:
+        start += shapely.LineString(lane.getShape()).length
+        watches.append(Watch(lane.getID(), foe_enter - start, ()))
+    incoming = foe.getFromLane()
+    to = foe.getTo().getID()
+    watches.append(Watch(incoming.getID(), foe_enter, (to,)))
+    head = incoming.getShape()[0]
+    for up in incoming.getIncoming():
+        if up.getID().startswith(":"):
+            continue
+        gap = math.dist(up.getShape()[-1], head) + incoming.getLength()
+        watches.append(Watch(up.getID(), gap + foe_enter, (incoming.getEdge().getID(), to)))
+    return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
+                    tuple(watches), incoming.getSpeed(), _signal(foe),
+                    node.forbids(ego, foe))
+
+
+def via_lanes(net, conn) -> list:
+    """The internal lanes of connection ``conn``, in order (split at internal stops)."""
+    lanes = []
+    via = conn.getViaLaneID()
+    while via:
+        lane = net.getLane(via)
+        lanes.append(lane)
+        via = ""
+        for o in lane.getOutgoing():
+            to = o.getToLane()
+            if to.getEdge().getFunction() == "internal":
+                via = to.getID()
+            elif o.getViaLaneID():
+                via = o.getViaLaneID()
+    return lanes
+
+
+def _signal(conn) -> tuple[str, int] | None:
+    return (conn.getTLSID(), conn.getTLLinkIndex()) if conn.getTLSID() else None
+
+
+def foe_must_yield(conflict: Conflict, ego_state: str, foe_state: str) -> bool:
+    """The foe must let the ego go first: its light stops it (``stopped_by_light``), the
+    ego's major green (``G``) beats its minor one, else the junction's response bits say
+    so."""
+    if stopped_by_light(foe_state):
+        return True
+    if ego_state == "G" and foe_state in ("g", "s"):
+        return True
+    if ego_state in ("g", "s") and foe_state == "G":
+        return False
+    return conflict.foe_yields
+
+
+def stopped_by_light(state: str) -> bool:
+    return bool(state) and state in STOP_STATES
+
+
+class JunctionObserver:
+    """Turns what SUMO reports into ``planning.junction.Approach`` records."""
+
+    def __init__(self, backend: SumoBackend, vehicle_id: str) -> None:
+        self.backend = backend
+        self.vehicle_id = vehicle_id
+
+    def approach(self, crossing: Crossing, leader_rear: float,
+                 leader_speed: float) -> Approach:
+        """The crossing's areas with their foes now (leader rear, m path arc length)."""
+        seen: dict[str, list[LaneVehicle]] = {}
+        ego_state = self._state(crossing.signal)
+        areas = []
+        for conflict in crossing.conflicts:
+            foe_state = self._state(conflict.signal)
+            yields = foe_must_yield(conflict, ego_state, foe_state)
+            signal = stopped_by_light(foe_state)
+            foes = []
+            for watch in conflict.watches:
+                if watch.lane not in seen:
+                    seen[watch.lane] = self.backend.lane_vehicles(watch.lane)
+                for car in seen[watch.lane]:
+                    if car.vehicle_id == self.vehicle_id or \
+                            car.next_edges[:len(watch.then)] != watch.then:
+                        continue
+                    to_enter = car.to_lane_end + watch.offset
+                    to_exit = to_enter + conflict.foe_length + car.length
+                    if to_exit > 0.0:
+                        foes.append(Foe(to_enter, to_exit, car.speed, car.accel,
+                                        conflict.lane_speed, yields, signal))
+            areas.append(Area(conflict.enter, conflict.exit, tuple(foes)))
+        return Approach(crossing.entry, crossing.exit, tuple(areas), leader_rear,
+                        leader_speed, crossing.stops,
+                        tuple(not c.foe_yields for c in crossing.conflicts))
+
+    def _state(self, signal: tuple[str, int] | None) -> str:
+        return self.backend.link_state(*signal) if signal else ""
+
+
+@functools.lru_cache(maxsize=2)
+def network_of(network_file: str):
+    """The sumolib network of a file, read once per process (for fleet vehicles)."""
+    from sumo_lpv.sumo.network import read_net
+
+    return read_net(network_file)

@@ -1,0 +1,207 @@
+"""Right of way at junctions (``planning.junction`` on ``sumo.junctions``): the gap
+acceptance by itself, and the ego among SUMO traffic on a small crossroads (libsumo)."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sumo_lpv.config import load_scenario
+from sumo_lpv.planning.junction import (
+    GAP_MARGIN,
+    KEEP_CLEAR,
+    WAIT_INSIDE,
+    YIELD,
+    Approach,
+    Area,
+    DecisionCounts,
+    Ego,
+    Foe,
+    GoProfile,
+    area_free,
+    decide,
+    ego_window,
+    foe_window,
+    waiting_spots,
+)
+from sumo_lpv.run import execute
+
+GO_PROFILE = GoProfile(accel=2.0, slow_accel=1.0, cap=8.0)
+STANDING = Ego(front=0.0, speed=0.0, length=4.6, min_gap=2.5, emergency_decel=6.0)
+LANE_SPEED = 13.89  # m/s
+
+
+def foe(to_enter: float, speed: float, must_yield: bool = False, accel: float = 0.0,
+        area_length: float = 3.0, length: float = 5.0) -> Foe:
+    return Foe(to_enter, to_enter + area_length + length, speed, accel, LANE_SPEED,
+               must_yield)
+
+
+# -- the gap acceptance, without SUMO -------------------------------------------------------
+
+def test_a_far_foe_leaves_a_gap_and_a_near_one_does_not():
+    area = Area(10.0, 13.0)
+    t_in, t_out = ego_window(STANDING, area, GO_PROFILE)
+    assert 0.0 < t_in < t_out
+    # a foe at the lane's speed whose entry comes just after the ego's exit plus the margin
+    far = LANE_SPEED * (t_out + GAP_MARGIN) * 1.3
+    near = LANE_SPEED * (t_out + GAP_MARGIN) * 0.8
+    assert area_free(STANDING, area._replace(foes=(foe(far, LANE_SPEED),)), GO_PROFILE)
+    assert not area_free(STANDING, area._replace(foes=(foe(near, LANE_SPEED),)), GO_PROFILE)
+
+
+def test_a_foe_that_has_passed_before_the_ego_arrives_leaves_it_free():
+    area = Area(60.0, 63.0)  # far ahead: the ego needs several seconds to get there
+    passing = foe(-1.0, LANE_SPEED)  # just entering, gone in well under a second
+    f_in, f_out = foe_window(passing)
+    assert f_in == 0.0 and f_out < 1.0
+    assert area_free(STANDING, area._replace(foes=(passing,)), GO_PROFILE)
+
+
+def test_a_foe_standing_in_the_area_blocks_it_for_good():
+    area = Area(10.0, 13.0, (foe(-1.0, 0.0),))
+    assert foe_window(area.foes[0])[1] == math.inf
+    assert not area_free(STANDING, area, GO_PROFILE)
+
+
+def test_a_yielding_foe_counts_only_when_it_will_not_stop_in_time():
+    area = Area(10.0, 13.0)
+    braking = Foe(30.0, 38.0, 8.0, -1.5, LANE_SPEED, True, True)  # at a red light
+    cruising_far = foe(150.0, 10.0, must_yield=True)  # needs 0.33: room to stop
+    cruising_near = foe(15.0, 10.0, must_yield=True)  # needs 3.3 and does not brake
+    assert area_free(STANDING, area._replace(foes=(braking, cruising_far)), GO_PROFILE)
+    assert not area_free(STANDING, area._replace(foes=(cruising_near,)), GO_PROFILE)
+    # the same foe with priority counts
+    assert not area_free(STANDING, area._replace(foes=(braking._replace(must_yield=False),)),
+                         GO_PROFILE)
+
+
+def left_turn(oncoming: tuple[Foe, ...]) -> Approach:
+    """A left turn: a minor road's area near the entry, then the oncoming lane, whose
+    area SUMO's internal stop (at 21 m) overlaps a little."""
+    return Approach(entry=5.0, exit=30.0, areas=(Area(6.0, 8.0), Area(20.0, 24.0, oncoming)),
+                    stops=(21.0,), priority=(False, True))
+
+
+def test_a_left_turn_waits_at_its_internal_stop_clear_of_the_oncoming_lane():
+    approach = left_turn((foe(60.0, LANE_SPEED),))  # arrives with the ego
+    spots = waiting_spots(approach)
+    assert spots[0] == approach.entry and len(spots) == 2
+    inside = spots[1]
+    assert inside < approach.areas[1].enter  # moved back out of the oncoming lane's area
+    decision = decide(STANDING, approach, GO_PROFILE)
+    assert decision.kind == WAIT_INSIDE and decision.stop_at == inside
+    # the first area blocked too: it waits before the junction
+    blocked = approach._replace(areas=(Area(6.0, 8.0, (foe(-1.0, 0.0),)),
+                                       *approach.areas[1:]))
+    assert decide(STANDING, blocked, GO_PROFILE) == (approach.entry, YIELD)
+    # nothing coming: it goes
+    assert decide(STANDING, left_turn(()), GO_PROFILE).stop_at == math.inf
+
+
+def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():
+    approach = Approach(entry=20.0, exit=40.0, areas=(Area(21.0, 30.0, (foe(5.0, 10.0),)),))
+    fast_and_close = STANDING._replace(front=15.0, speed=12.0)  # 5 m to go: cannot stop
+    assert decide(fast_and_close, approach, GO_PROFILE).stop_at == math.inf
+    in_time = STANDING._replace(front=0.0, speed=12.0)
+    assert decide(in_time, approach, GO_PROFILE) == (20.0, YIELD)
+
+
+def test_keep_clear_waits_for_room_beyond_the_junction():
+    free = Approach(entry=5.0, exit=25.0, areas=(Area(10.0, 14.0),))
+    queued = free._replace(leader_rear=28.0, leader_speed=0.0)  # 3 m of room, needs 7.1
+    assert decide(STANDING, queued, GO_PROFILE) == (5.0, KEEP_CLEAR)
+    assert decide(STANDING, queued._replace(leader_rear=40.0), GO_PROFILE).stop_at == math.inf
+    moving = queued._replace(leader_speed=8.0)
+    assert decide(STANDING, moving, GO_PROFILE).stop_at == math.inf
+
+
+def test_each_junction_is_counted_once_per_kind():
+    counts = DecisionCounts()
+    for _ in range(5):
+        counts.asked("J@10", YIELD)
+    counts.asked("J@10", WAIT_INSIDE)
+    counts.passed("J@10")
+    counts.passed("K@90")
+    assert counts.counts == {"went": 1, "yielded": 1, "waited_in_junction": 1,
+                             "kept_clear": 0}
+
+
+# -- on a crossroads, with SUMO -------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def crossroads(tmp_path_factory) -> Path:
+    import sumo_networks
+
+    return sumo_networks.crossroads(tmp_path_factory.mktemp("crossroads"))
+
+
+def flows(folder: Path, *flows: str) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "traffic.rou.xml"
+    path.write_text("<routes>\n" + "\n".join(flows) + "\n</routes>\n")
+    return path
+
+
+def drive(net: Path, out: Path, routes: Path, seed: int, **ego) -> tuple[dict, np.ndarray]:
+    """The ego's run and its trajectory rows (time [s], x [m], y [m], speed [m/s])."""
+    scenario = load_scenario(net, {"density": 0.0, "duration": 120.0, "seed": seed,
+                                   "routes": [str(routes)], "ego": ego,
+                                   "output": {"plots": False}})
+    summary = execute(scenario, out).summary
+    with open(out / "trajectory.csv", newline="") as f:
+        rows = np.array([[float(r["time_s"]), float(r["x_m"]), float(r["y_m"]),
+                          float(r["speed_mps"])] for r in csv.DictReader(f)])
+    return summary, rows
+
+
+ONCOMING = ('<flow id="oncoming" begin="0" end="200" probability="0.2" from="EC" to="CW" '
+            'departSpeed="max" departLane="best"/>')
+
+
+def check_left_turn(crossroads: Path, tmp_path: Path, seed: int) -> dict:
+    routes = flows(tmp_path / f"traffic{seed}", ONCOMING)
+    summary, _ = drive(crossroads, tmp_path / f"run{seed}", routes, seed,
+                       route=["WC", "CN"], depart=10.0)
+    assert summary["collisions"] == 0, (seed, summary["collision_events"])
+    assert summary["status"] == "completed", (seed, summary["status"])
+    # in gaps: no serious conflict with the oncoming stream (SUMO's SSM device)
+    assert summary["ssm_serious_conflicts"] == 0, seed
+    assert summary["min_pet_s"] is None or summary["min_pet_s"] >= 1.0, seed
+    return summary
+
+
+def test_a_left_turn_across_oncoming_traffic_goes_in_gaps(crossroads, tmp_path):
+    decisions = [check_left_turn(crossroads, tmp_path, seed) for seed in (1, 2, 3)]
+    assert sum(d["junction_waited_in_junction"] + d["junction_yielded"]
+               for d in decisions) >= 1  # the stream made it wait somewhere
+
+
+@pytest.mark.slow
+def test_a_left_turn_across_oncoming_traffic_over_20_seeds(crossroads, tmp_path):
+    decisions = [check_left_turn(crossroads, tmp_path, seed) for seed in range(4, 24)]
+    waited = sum(d["junction_waited_in_junction"] + d["junction_yielded"] > 0
+                 for d in decisions)
+    assert waited >= 5  # the stream is dense enough to make it wait in many of them
+
+
+def test_on_the_priority_road_the_ego_waits_for_a_foe_that_does_not_yield(crossroads,
+                                                                          tmp_path):
+    """Minor-road cars that ignore their yield sign cross in front of the ego: it waits."""
+    reckless = ('<vType id="reckless" jmIgnoreFoeProb="1" jmIgnoreFoeSpeed="100" '
+                'impatience="1"/>\n<flow id="minor" type="reckless" begin="4" end="24" '
+                'period="2.5" from="NC" to="CS" departSpeed="max"/>')
+    summary, rows = drive(crossroads, tmp_path / "run", flows(tmp_path, reckless), 1,
+                          route=["WC", "CE"])
+    assert summary["collisions"] == 0, summary["collision_events"]
+    assert summary["status"] == "completed"
+    assert summary["junction_yielded"] == 1
+    before = rows[(rows[:, 1] > -40.0) & (rows[:, 1] < -5.0)]
+    assert before[:, 3].min() < 0.5  # it stood before the crossing
+    # it crossed only after the last foe: the flow's last car departs at 24 s, 200 m away
+    crossed = rows[np.argmax(rows[:, 1] > 0.0), 0]
+    assert crossed > 24.0 + 200.0 / LANE_SPEED
