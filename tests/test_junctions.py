@@ -75,6 +75,10 @@ def test_a_yielding_foe_counts_only_when_it_will_not_stop_in_time():
     cruising_near = foe(15.0, 10.0, must_yield=True)  # needs 3.3 and does not brake
     assert area_free(STANDING, area._replace(foes=(braking, cruising_far)), GO_PROFILE)
     assert not area_free(STANDING, area._replace(foes=(cruising_near,)), GO_PROFILE)
+    # braking is trusted only where a light stops it: on a minor road it may be braking
+    # for its own leader, not noticing the ego
+    assert not area_free(STANDING, area._replace(foes=(braking._replace(for_signal=False),)),
+                         GO_PROFILE)
     # the same foe with priority counts
     assert not area_free(STANDING, area._replace(foes=(braking._replace(must_yield=False),)),
                          GO_PROFILE)
