@@ -173,10 +173,10 @@ class EgoDriver(Ego):
     def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  controller: Controller, params: VehicleParams, planner: PlannerConfig,
                  body: BodyGeometry | None = None, log_inner: bool = False,
-                 robustness: Robustness | None = None, seed: int = 1, net=None) -> None:
+                 robustness: Robustness | None = None, seed: int = 1, *, net) -> None:
         """``robustness``: the true plant, its sensors and actuators (default: the model,
         exact and immediate); ``seed`` seeds the sensor noise; ``net``: the sumolib
-        network (default: read from the running SUMO's network file)."""
+        network SUMO runs (its junctions)."""
         super().__init__(backend, vehicle_id, path, params, planner, body)
         self.controller = controller
         self.log_inner = log_inner
@@ -271,11 +271,10 @@ class JunctionsAhead:
     """The junctions of an ego's path (``sumo.junctions``) and its decisions there
     (``planning.junction``), counted in ``ego.junction_counts``."""
 
-    def __init__(self, ego: EgoDriver, net=None) -> None:
-        from sumo_lpv.sumo.junctions import JunctionObserver, crossings, network_of
+    def __init__(self, ego: EgoDriver, net) -> None:
+        from sumo_lpv.sumo.junctions import JunctionObserver, crossings
 
         self.ego = ego
-        net = net or network_of(ego.backend.network_file())
         self.crossings = crossings(net, ego.path, ego.width)
         self.observer = JunctionObserver(ego.backend, ego.vehicle_id)
         p = ego.planner_config

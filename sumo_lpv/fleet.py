@@ -191,7 +191,7 @@ class Fleet:
             self.refused.append(vehicle_id)
             return
         driver = FleetDriver(self.backend, vehicle_id, path, self._controller(), self.params,
-                             self.planner_config, self.body)
+                             self.planner_config, self.body, net=self.net)
         driver.join(dt, self.sumo.speed(vehicle_id))  # type: ignore[union-attr]
         if isinstance(driver.controller, LPVCascade):
             if self._loop is None:

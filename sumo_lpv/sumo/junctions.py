@@ -21,7 +21,6 @@ when its route takes it over that link.
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import NamedTuple
 
@@ -221,11 +220,3 @@ class JunctionObserver:
 
     def _state(self, signal: tuple[str, int] | None) -> str:
         return self.backend.link_state(*signal) if signal else ""
-
-
-@functools.lru_cache(maxsize=2)
-def network_of(network_file: str):
-    """The sumolib network of a file, read once per process (for fleet vehicles)."""
-    from sumo_lpv.sumo.network import read_net
-
-    return read_net(network_file)
