@@ -30,38 +30,13 @@ class CascadeParts(NamedTuple):
     outer_every: int  # inner samples per outer sample
     slip_blend: float  # per-sample gain of the excess-slip low-pass (0: no correction)
     smooth_blend: float  # per-sample gain of the feedback smoothing (1: held, the paper's)
-    slip_lag: float  # s, lag of the reference's sideslip (0: as planned)
     predictor: DelayPredictor
-    memory: np.ndarray  # (11,): see MEMORY
+    memory: np.ndarray  # (10,): see MEMORY
 
 
 MEMORY = ("inner calls", "K_C x_C v [m/s]", "K_C x_C omega [rad/s]", "theta_e [rad]",
           "v_cmd [m/s]", "omega_cmd [rad/s]", "excess slip [rad]", "smoothed K_C x_C v",
-          "smoothed K_C x_C omega", "model sideslip [rad]", "lagged reference sideslip [rad]")
-
-
-@njit(cache=True)
-def smoothed_reference(parts, ref):
-    """``ref`` with its sideslip alpha_d passed through a first-order lag ``slip_lag``.
-
-    The planned yaw rate omega_d = v kappa - d(alpha_d)/dt jumps wherever dkappa/ds does
-    (at every clothoid end), and so does the steering that tracks it. The lagged sideslip
-    alpha_l (alpha_l' = (alpha_d - alpha_l) / slip_lag), as tyres build up slip, gives the
-    yaw yaw_d + alpha_d - alpha_l and the yaw rate omega_d + d(alpha_d)/dt - alpha_l',
-    continuous; d(alpha_d)/dt is v kappa - omega_d.
-    """
-    m = parts.memory
-    if parts.slip_lag <= 0.0:
-        return ref
-    if m[0] == 0.0:
-        m[10] = ref.sideslip
-    rate = (ref.sideslip - m[10]) / parts.slip_lag
-    m[10] += (1.0 - math.exp(-parts.dynamic.sample_time_s / parts.slip_lag)) * (
-        ref.sideslip - m[10])
-    planned_rate = ref.speed * ref.curvature - ref.yaw_rate
-    return ReferencePoint(ref.x, ref.y, ref.yaw + ref.sideslip - m[10], ref.speed,
-                          ref.yaw_rate + planned_rate - rate, ref.accel, ref.curvature,
-                          m[10])
+          "smoothed K_C x_C omega", "model sideslip [rad]")
 
 
 @njit(cache=True)
@@ -113,7 +88,6 @@ def cascade_step(parts, state, ref):
     """One inner sample of the cascade at the plant ``state`` towards the ``ReferencePoint``
     ``ref``; returns (force [N], steer [rad]). The outer loop runs every ``outer_every``."""
     m = parts.memory
-    ref = smoothed_reference(parts, ref)
     _outer(parts, state, ref)
     hold = ref.speed <= 0.0 and ref.accel <= 0.0 and state.speed < HOLD_BELOW
     m[4] = 0.0 if hold else max(0.0, ref.speed * math.cos(m[3]) + m[7])
@@ -140,19 +114,15 @@ class Refinements:
       (None: held, the paper's zero-order hold).
     - ``delay_prediction``: the inner loop acts on the state predicted over the known
       actuator delays (``sumo_lpv.control.delay``).
-    - ``slip_lag_s``: the reference's sideslip follows the planned one with this lag, so
-      that the yaw-rate reference has no steps (``smoothed_reference``; None: as planned).
-      This takes the lateral jerk on the circuit from 1.9 to 0.5 m/s^3.
     """
 
     low_speed_force: bool = True
     slip_time_constant_s: float | None = 0.1
     smoothing_time_constant_s: float | None = 0.05
     delay_prediction: bool = True
-    slip_lag_s: float | None = 0.1
 
 
-PAPER = Refinements(False, None, None, False, None)
+PAPER = Refinements(False, None, None, False)
 
 
 def _blend(time_constant_s: float | None, sample_time_s: float, off: float) -> float:
@@ -208,7 +178,6 @@ class LPVCascade:
             self.kinematic.gains, self.dynamic.gains, self.outer_every,
             _blend(refinements.slip_time_constant_s, h, 0.0),
             _blend(refinements.smoothing_time_constant_s, h, 1.0),
-            refinements.slip_lag_s or 0.0,
             delay_predictor(self.params, *delays, h), np.zeros(len(MEMORY)))
 
     @classmethod

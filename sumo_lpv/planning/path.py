@@ -10,6 +10,7 @@ import numpy as np
 from numba import njit
 
 from sumo_lpv.jit import bind
+from sumo_lpv.planning.slip import RELAXATION_LENGTH
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,11 @@ def turn(angle: float, radius: float, transition: float) -> list[CurvatureSegmen
 
 
 class ArcPath:
-    """Samples s (arc length), x, y, heading and curvature along a curve; ``at(s)`` interpolates."""
+    """Samples s (arc length), x, y, heading and curvature along a curve; ``at(s)`` interpolates.
+
+    ``slip_curvature`` is the curvature lagged over RELAXATION_LENGTH m of path, the one the
+    car's sideslip builds up to (``sumo_lpv.planning.slip``).
+    """
 
     def __init__(self, s, x, y, heading, curvature) -> None:
         self.s = np.asarray(s, dtype=float)
@@ -52,9 +57,9 @@ class ArcPath:
         self.curvature = np.asarray(curvature, dtype=float)
         if not np.all(np.diff(self.s) > 0):
             raise ValueError("path arc length must increase strictly")
-        self.curvature_rate = np.gradient(self.curvature, self.s)  # dkappa/ds, 1/m^2
+        self.slip_curvature = relaxed(self.s, self.curvature, RELAXATION_LENGTH)  # 1/m
         self.table = np.column_stack((self.x, self.y, self.heading, self.curvature,
-                                      self.curvature_rate))
+                                      self.slip_curvature))
         self._project: Callable[..., float] | None = None  # bound on first use (``jit``)
 
     @property
@@ -89,7 +94,7 @@ class ArcPath:
         return cls(s, x, y, heading, kappa)
 
     def at(self, s: float) -> tuple[float, float, float, float, float]:
-        """(x, y, heading, curvature, dcurvature/ds) at arc length ``s`` (clamped)."""
+        """(x, y, heading, curvature, slip curvature) at arc length ``s`` (clamped)."""
         return path_point(self.s, self.table, s)
 
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
@@ -100,9 +105,22 @@ class ArcPath:
         return self._project(x, y, s_hint, window)
 
 
+def relaxed(s: np.ndarray, u: np.ndarray, length: float) -> np.ndarray:
+    """``u`` (sampled at arc lengths ``s`` [m]) through the first-order lag
+    dx/ds = (u - x) / ``length``, exact for ``u`` linear between samples; x(s0) = u(s0)."""
+    x = np.empty_like(u)
+    x[0] = u[0]
+    decay = np.exp(-np.diff(s) / length)
+    slope = np.diff(u) / np.diff(s)
+    for i in range(1, len(u)):
+        e = decay[i - 1]
+        x[i] = u[i] + e * (x[i - 1] - u[i - 1]) - length * slope[i - 1] * (1.0 - e)
+    return x
+
+
 @njit(cache=True)
 def path_point(grid, table, s):
-    """Row of ``table`` (x, y, heading, curvature, dcurvature/ds per sample of ``grid``)
+    """Row of ``table`` (x, y, heading, curvature, slip curvature per sample of ``grid``)
     interpolated linearly at arc length ``s`` (clamped to the path)."""
     s = min(max(s, grid[0]), grid[-1])
     i = min(max(np.searchsorted(grid, s, side="right") - 1, 0), len(grid) - 2)

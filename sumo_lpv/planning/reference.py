@@ -7,7 +7,13 @@ from typing import NamedTuple
 from numba import njit
 
 from sumo_lpv.planning.path import ArcPath, path_point
-from sumo_lpv.planning.slip import NO_SLIP, SteadySlip, steady_slip, steady_slip_rate
+from sumo_lpv.planning.slip import (
+    NO_SLIP,
+    RELAXATION_LENGTH,
+    SteadySlip,
+    steady_slip,
+    steady_slip_rate,
+)
 
 
 class ReferencePoint(NamedTuple):
@@ -26,19 +32,20 @@ class ReferencePoint(NamedTuple):
 @njit(cache=True)
 def reference_point(grid, table, s, v, a, slip):
     """``reference_at`` on a path's arrays (``ArcPath.s``, ``ArcPath.table``)."""
-    x, y, heading, kappa, dkappa = path_point(grid, table, s)
-    alpha = steady_slip(slip, v, kappa)
+    x, y, heading, kappa, kappa_slip = path_point(grid, table, s)
+    alpha = steady_slip(slip, v, kappa_slip)
+    build_up = (kappa - kappa_slip) / RELAXATION_LENGTH  # d(kappa_slip)/ds, 1/m^2
     return ReferencePoint(x, y, heading - alpha, v,
-                          v * kappa - steady_slip_rate(slip, v, a, kappa, dkappa), a, kappa,
-                          alpha)
+                          v * kappa - steady_slip_rate(slip, v, a, kappa_slip, build_up), a,
+                          kappa, alpha)
 
 
 def reference_at(path: ArcPath, s: float, v: float, a: float,
                  slip: SteadySlip | None) -> ReferencePoint:
     """The reference at arc length ``s`` with speed ``v``, acceleration ``a``.
 
-    With a slip model the yaw is the path heading minus the steady-state sideslip and the
-    yaw rate is the derivative of that yaw (``sumo_lpv.planning.slip``); without one, the
-    path heading and v kappa.
+    With a slip model the yaw is the path heading minus the sideslip, built up over
+    RELAXATION_LENGTH m towards the steady state, and the yaw rate is the derivative of that
+    yaw (``sumo_lpv.planning.slip``); without one, the path heading and v kappa.
     """
     return reference_point(path.s, path.table, s, v, a, slip or NO_SLIP)

@@ -23,6 +23,21 @@ from sumo_lpv.planning.path import ArcPath
 SHARP_PASSES = 30
 SHARP_GROWTH = 1.1
 
+# where smoothing alone cuts a corner by more than CORNER_CUT m, the corner is rounded by
+# the least sideways offset instead (``_round_corners``), to CORNER_SHARE of the limit
+# (the smoothing after it rounds the rest), within CORNER_WINDOW m of the cut,
+# relinearised up to CORNER_ITERATIONS times until the curvature is within
+# CORNER_ACCURACY of the target. Only there: a path at its curvature limit is harder to
+# track than a smoothed one (measured on barcelona_grid: rounding every corner raised
+# the lateral RMSE from 0.009 to 0.012 m)
+CORNER_CUT = 2.5  # m
+CORNER_SHARE = 0.9
+CORNER_WINDOW = 25.0  # m
+CORNER_ITERATIONS = 3
+CORNER_ACCURACY = 1.05
+CORNER_MAX_OFFSET = 2.0  # m: farther from its lane than this, the car would leave the road
+CORNER_SMOOTHNESS = 400.0  # m^3 per (1/m^2)^2 m: weight of the curvature rate against offset
+
 
 class StopLine(NamedTuple):
     """Where the path meets a traffic signal: arc length [m], signal ID and link index."""
@@ -57,22 +72,11 @@ class ReferencePath:
         s = np.linspace(0.0, s_raw[-1], n)
         x = np.interp(s, s_raw, pts[:, 0])
         y = np.interp(s, s_raw, pts[:, 1])
-        ds = s[1] - s[0]
-        sigma = smoothing / ds
-        # keep the ends where they are: blend the smoothing in over 2 sigma from each end
-        ramp = np.clip(np.minimum(s, s[-1] - s) / (2 * smoothing), 0.0, 1.0)
-        xs, ys, heading, curvature = _smooth(x, y, s, sigma, ramp)
-        for _ in range(SHARP_PASSES):
-            sharp = np.abs(curvature) > max_curvature
-            if not sharp.any():
-                break
-            sigma *= SHARP_GROWTH
-            weight = np.clip(gaussian_filter1d(sharp.astype(float), sigma) * 4.0, 0.0, 1.0)
-            xw, yw, _, _ = _smooth(x, y, s, sigma, ramp)
-            x, y = weight * xw + (1 - weight) * xs, weight * yw + (1 - weight) * ys
-            xs, ys, heading, curvature = _smooth(x, y, s, smoothing / ds, ramp)
-        # arc length of the smoothed line itself
-        s_smooth = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
+        xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
+        cut = np.hypot(xs - x, ys - y)
+        if cut.max() > CORNER_CUT:  # round those corners by the width of the road
+            x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature)
+            xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         self.path = ArcPath(s_smooth, xs, ys, heading, curvature)
         self.length = self.path.length  # m
         self._s = s_smooth.tolist()  # for the per-step label lookups
@@ -114,10 +118,115 @@ class ReferencePath:
         return self.path.project(x, y, s_hint, window)
 
 
-def _smooth(x, y, s, sigma, ramp):
+def _fit(x: np.ndarray, y: np.ndarray, s: np.ndarray, smoothing: float,
+         max_curvature: float) -> tuple[np.ndarray, ...]:
+    """(x, y, arc length, heading, curvature) of the line smoothed with a Gaussian of ``smoothing``
+    m, and more where it stays sharper than ``max_curvature`` (see ``ReferencePath``)."""
+    ds = s[1] - s[0]
+    sigma = smoothing / ds
+    # keep the ends where they are: blend the smoothing in over 2 sigma from each end
+    ramp = np.clip(np.minimum(s, s[-1] - s) / (2 * smoothing), 0.0, 1.0)
+    xs, ys, arc, heading, curvature = _smooth(x, y, sigma, ramp)
+    for _ in range(SHARP_PASSES):
+        sharp = np.abs(curvature) > max_curvature
+        if not sharp.any():
+            break
+        sigma *= SHARP_GROWTH
+        weight = np.clip(gaussian_filter1d(sharp.astype(float), sigma) * 4.0, 0.0, 1.0)
+        xw, yw, _, _, _ = _smooth(x, y, sigma, ramp)
+        x, y = weight * xw + (1 - weight) * xs, weight * yw + (1 - weight) * ys
+        xs, ys, arc, heading, curvature = _smooth(x, y, smoothing / ds, ramp)
+    return xs, ys, arc, heading, curvature
+
+
+def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
+                   max_curvature: float) -> tuple[np.ndarray, np.ndarray]:
+    """The line (x, y) at arc lengths ``s`` moved sideways near the places ``cut`` (where
+    smoothing alone would cut the corner by more than CORNER_CUT m), as little as it can
+    be (``_least_offset``) for a curvature within ``max_curvature`` [1/m]: the way a driver
+    uses the width of the road, outside before a corner and inside at its apex. Places it
+    cannot round are left as they are (the smoothing after it, or the drivability check,
+    deals with them)."""
+    from scipy.ndimage import binary_dilation, label
+
+    x, y = x.copy(), y.copy()
+    ds = s[1] - s[0]
+    near = binary_dilation(cut, iterations=max(1, round(CORNER_WINDOW / ds)))
+    regions, count = label(near)
+    for k in range(1, count + 1):
+        idx = np.flatnonzero(regions == k)
+        lo, hi = idx[0], idx[-1] + 1
+        if hi - lo < 8:
+            continue
+        rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature)
+        if rounded is not None:
+            x[lo:hi], y[lo:hi] = rounded
+    return x, y
+
+
+def _least_offset(x: np.ndarray, y: np.ndarray,
+                  max_curvature: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """(x, y) (evenly spaced) moved along its normals n by offsets d [m], zero with zero
+    slope at both ends, minimising max |d| such that the curvature stays within
+    ``max_curvature``: the bend n . p'' of the moved points against max_curvature h'^2,
+    h' = h (1 - kappa0 d) the spacing the offset makes, both to first order in d (a
+    quadratic program, Clarabel); relinearised on the result until the measured curvature
+    agrees. None when infeasible (a turn that needs more than CORNER_MAX_OFFSET m)."""
+    import cvxpy as cp
+
+    for _ in range(CORNER_ITERATIONS):
+        n = len(x)
+        tx, ty = np.gradient(x), np.gradient(y)
+        norm = np.hypot(tx, ty)
+        nx, ny = -ty / norm, tx / norm
+        h = float(np.hypot(np.diff(x), np.diff(y)).mean())
+        d = cp.Variable(n)
+        px, py = x + cp.multiply(d, nx), y + cp.multiply(d, ny)
+        bend = (cp.multiply(nx[1:-1], px[2:] - 2 * px[1:-1] + px[:-2])
+                + cp.multiply(ny[1:-1], py[2:] - 2 * py[1:-1] + py[:-2]))
+        kappa0 = (nx[1:-1] * np.diff(x, 2) + ny[1:-1] * np.diff(y, 2)) / (h * h)
+        room = max_curvature * h * h * (1.0 - 2.0 * cp.multiply(kappa0, d[1:-1]))
+        rate = cp.diff(bend) / h**3  # curvature rate, 1/m^2: a smooth turn, not a zigzag
+        cost = (cp.max(cp.abs(d)) + cp.sum_squares(d) / n
+                + CORNER_SMOOTHNESS * h * cp.sum_squares(rate))
+        problem = cp.Problem(cp.Minimize(cost),
+                             [cp.abs(bend) <= room, cp.abs(d) <= CORNER_MAX_OFFSET,
+                              d[:2] == 0, d[-2:] == 0])
+        try:
+            problem.solve(solver=cp.CLARABEL)
+        except cp.SolverError:
+            return None
+        if d.value is None or problem.status not in ("optimal", "optimal_inaccurate"):
+            return None
+        x, y = _even(x + d.value * nx, y + d.value * ny)
+        if _curvature(x, y).max() <= CORNER_ACCURACY * max_curvature:
+            break
+    return x, y
+
+
+def _even(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same number of points, evenly spaced along the line (x, y)."""
+    s = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+    t = np.linspace(0.0, s[-1], len(x))
+    return np.interp(t, s, x), np.interp(t, s, y)
+
+
+def _curvature(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """|curvature| [1/m] of a polyline of evenly spaced points (turning angle / spacing)."""
+    heading = np.unwrap(np.arctan2(np.diff(y), np.diff(x)))
+    h = np.hypot(np.diff(x), np.diff(y)).mean()
+    return np.abs(np.diff(heading)) / h
+
+
+def _smooth(x, y, sigma, ramp):
+    """The points (x, y) smoothed with a Gaussian of ``sigma`` samples (blended by
+    ``ramp``), the arc length of the smoothed line, its heading (smoothed by sigma / 2)
+    and the curvature as that heading's derivative along that arc length, so that the
+    curvature integrates to the heading (a corner shortens the line: measured along the
+    unsmoothed line's arc length, a 3.5 m-radius corner looked like a 6 m one)."""
     xs = ramp * gaussian_filter1d(x, sigma, mode="nearest") + (1 - ramp) * x
     ys = ramp * gaussian_filter1d(y, sigma, mode="nearest") + (1 - ramp) * y
-    dx, dy = np.gradient(xs, s), np.gradient(ys, s)
-    heading = np.unwrap(np.arctan2(dy, dx))
-    curvature = gaussian_filter1d(np.gradient(heading, s), sigma / 2, mode="nearest")
-    return xs, ys, heading, curvature
+    arc = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
+    heading = np.unwrap(np.arctan2(np.gradient(ys), np.gradient(xs)))
+    heading = gaussian_filter1d(heading, sigma / 2, mode="nearest")
+    return xs, ys, arc, heading, np.gradient(heading, arc)

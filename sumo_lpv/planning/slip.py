@@ -6,6 +6,9 @@ F_yF + F_yR = M v^2 kappa with F_yR = Cx (b kappa - alpha)). A reference yaw equ
 path heading would ask for a lateral offset in every curve, and a reference yaw rate v kappa
 would contradict the reference yaw wherever the slip changes. So the references are
     yaw_d = heading - alpha_ss,   omega_d = v kappa - d(alpha_ss)/dt.
+alpha_ss is taken on the path's curvature lagged over RELAXATION_LENGTH m (``ArcPath``), as
+tyres build up slip: with the curvature itself, d(alpha_ss)/dt, and so omega_d, would jump
+wherever dkappa/ds does (at every clothoid end).
 """
 
 from __future__ import annotations
@@ -15,6 +18,8 @@ from typing import NamedTuple
 from numba import njit
 
 from sumo_lpv.vehicle.params import VehicleParams
+
+RELAXATION_LENGTH = 0.7  # m of path over which the reference sideslip builds up
 
 
 class SteadySlip(NamedTuple):
