@@ -71,7 +71,8 @@ def one_run(job: tuple[str, Path, int, str, Path]) -> dict:
         return {**row, "status": "error", "reason": lines[-1]}
     summary = json.loads((out / "run" / "summary.json").read_text())
     keys = ("status", "collisions", "red_light_violations", "time_to_complete_s",
-            "no_lane_steps", "max_lane_offset_m", "max_path_offset_m", "stuck_reason")
+            "no_lane_steps", "off_route_steps", "max_lane_offset_m", "max_path_offset_m",
+            "stuck_reason")
     return {**row, **{k: summary.get(k) for k in keys}}
 
 
@@ -80,8 +81,9 @@ def table(rows: list[dict]) -> None:
     for r in rows:
         by_route.setdefault((r["network"], r["seed"]), {})[r["controller"]] = r
     print("| network | seed | LPV status | SUMO status | LPV / SUMO time s | collisions | "
-          "red lights | no-lane rows | max bumper offset m | max path offset m |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "red lights | no-lane rows | off-route rows | max bumper offset m | "
+          "max path offset m |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for (net, seed), pair in sorted(by_route.items()):
         lpv, sumo = pair.get("lpv", {}), pair.get("sumo", {})
 
@@ -91,7 +93,8 @@ def table(rows: list[dict]) -> None:
         print(f"| {net} | {seed} | {lpv.get('status')} | {sumo.get('status')} | "
               f"{fmt(lpv.get('time_to_complete_s'))} / {fmt(sumo.get('time_to_complete_s'))}"
               f" | {lpv.get('collisions')} | {lpv.get('red_light_violations')} | "
-              f"{lpv.get('no_lane_steps')} | {fmt(lpv.get('max_lane_offset_m'), 2)} | "
+              f"{lpv.get('no_lane_steps')} | {lpv.get('off_route_steps')} | "
+              f"{fmt(lpv.get('max_lane_offset_m'), 2)} | "
               f"{fmt(lpv.get('max_path_offset_m'), 2)} |")
     for (net, seed), pair in sorted(by_route.items()):
         for r in pair.values():
@@ -113,7 +116,8 @@ def summarize(by_route: dict) -> None:
           f"(target all)")
     print(f"collisions {sum(r['collisions'] for r in lpv)} (target 0); red lights "
           f"{sum(r['red_light_violations'] for r in lpv)} (target 0); rows on no lane "
-          f"{sum(r['no_lane_steps'] or 0 for r in lpv)} (target 0); largest bumper offset "
+          f"{sum(r['no_lane_steps'] or 0 for r in lpv)} (target 0); rows off the route "
+          f"{sum(r.get('off_route_steps') or 0 for r in lpv)}; largest bumper offset "
           f"{max((r['max_lane_offset_m'] or 0.0) for r in lpv):.2f} m (target <= 2)")
     if ratios:
         print(f"time ratio LPV / SUMO: median {statistics.median(ratios):.2f} "

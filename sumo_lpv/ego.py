@@ -98,6 +98,7 @@ class StepRecord(NamedTuple):
     no_lane: bool  # SUMO has the ego on no lane (off the road: unseen by the traffic)
     lane_offset: float  # m, front bumper from the centre of the lane SUMO reports (0: none)
     waiting_for: str  # why it would wait if it stood (``progress.waiting_for``)
+    edge: str = ""  # the edge SUMO reports the ego on ("" when none)
 
 
 class Ego(ABC):
@@ -153,7 +154,8 @@ class Ego(ABC):
         reason = waiting_for(sur.leader_gap, sur.leader_speed,
                              light.distance if light else float("inf"),
                              light.state if light else "", yield_distance)
-        return StepRecord(rows, distance, passed_red, off_lane, no_lane, offset, reason)
+        return StepRecord(rows, distance, passed_red, off_lane, no_lane, offset, reason,
+                          sur.edge)
 
 
 def traffic_of(sur: Surroundings, light: SignalAhead | None,

@@ -65,6 +65,7 @@ class _Books:
     ego_teleported: bool = False
     off_lane_steps: int = 0
     no_lane_steps: int = 0  # rows SUMO has the ego on no lane
+    off_route_steps: int = 0  # rows SUMO has the ego on an edge off its route
     max_lane_offset: float = 0.0  # m, front bumper from the reported lane's centre
     stuck_reason: str | None = None
     vehicles: list[int] = field(default_factory=list)
@@ -89,6 +90,7 @@ class _Session:
     begin: float  # s, SUMO's clock at the start (a .sumocfg's begin, else 0)
     max_path_offset: float  # m, of the path from the centre-lines of the route's road
     fleet: Fleet | None = None
+    route_area: frozenset[str] = frozenset()  # edges the ego may be on (``_book``)
 
 
 def resolve_route(scenario: Scenario, net,
@@ -228,7 +230,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
             route: list[str], path: ReferencePath, links: Path) -> _Session:
     """Controller, traffic and ego on ``route``; config.toml written."""
     from sumo_lpv.sumo.backend import ApiBackend
-    from sumo_lpv.sumo.network import path_offsets
+    from sumo_lpv.sumo.network import path_offsets, route_area
     from sumo_lpv.sumo.sumocfg import read_sumocfg
     from sumo_lpv.sumo.traffic import random_traffic
     from sumo_lpv.sumo.tripinfo import tripinfo_args
@@ -265,7 +267,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     args = (sumo_args(scenario, routes, links, begin)
             + ssm_options(ego_id, out_dir / SSM_OUTPUT) + tripinfo_args(out_dir / TRIPINFO))
     return _Session(scenario, out_dir, path, controller, backend, ego, args, route, body,
-                    begin, float(offsets.max()), fleet)
+                    begin, float(offsets.max()), fleet, route_area(net, route))
 
 
 def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
@@ -291,7 +293,7 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
         record = ego.step(books.sim_time, dt)
         if session.fleet is not None:
             session.fleet.step(books.sim_time, dt)
-        _book(books, record, writer)
+        _book(books, record, writer, session.route_area)
         backend.step()  # every ending after a step: a placement left pending when SUMO
         # closes stays with the vehicle ID in libsumo and blocks the next run's insertion
         books.sim_time = backend.time()
@@ -317,8 +319,10 @@ def _drive(session: _Session, books: _Books, writer: TrajectoryWriter,
     books.status = "duration_reached"
 
 
-def _book(books: _Books, record: StepRecord, writer: TrajectoryWriter) -> None:
-    """Write and count what one step of the ego produced."""
+def _book(books: _Books, record: StepRecord, writer: TrajectoryWriter,
+          route_area: frozenset[str]) -> None:
+    """Write and count what one step of the ego produced; SUMO reporting it on an edge
+    outside ``route_area`` (``network.route_area``) counts as a step off its route."""
     for row in record.rows:
         writer.write(row)
     books.log += record.rows
@@ -326,6 +330,7 @@ def _book(books: _Books, record: StepRecord, writer: TrajectoryWriter) -> None:
     books.red_light_violations += record.passed_red
     books.off_lane_steps += record.off_lane
     books.no_lane_steps += record.no_lane
+    books.off_route_steps += bool(record.edge) and record.edge not in route_area
     books.max_lane_offset = max(books.max_lane_offset, record.lane_offset)
 
 
@@ -395,6 +400,7 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "ego_teleported": books.ego_teleported,
         "off_lane_steps": books.off_lane_steps,
         "no_lane_steps": books.no_lane_steps,
+        "off_route_steps": books.off_route_steps,
         "max_lane_offset_m": books.max_lane_offset,
         "max_path_offset_m": session.max_path_offset if session is not None else None,
         "stuck_reason": books.stuck_reason,

@@ -77,5 +77,6 @@ def nets(tmp_path_factory):
             "narrow": sumo_networks.dead_end(root / "narrow", 1),
             "wide": sumo_networks.dead_end(root / "wide", 3),
             "corner": sumo_networks.sharp_corner(root / "corner"),
+            "acute": sumo_networks.acute_corner(root / "acute"),
             "signals": sumo_networks.two_signals(root / "signals"),
             "straight": sumo_networks.straight(root / "straight")}

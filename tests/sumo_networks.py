@@ -121,6 +121,17 @@ def sharp_corner(folder: Path) -> Path:
     return _netconvert(folder, "sharp_corner", nodes, edges, "--no-turnarounds", "true")
 
 
+def acute_corner(folder: Path) -> Path:
+    """Two-lane roads A->B->C with a 135 deg right corner at B of 2 m kerb radius (as where
+    a grid street meets a diagonal avenue)."""
+    nodes = '<node id="A" x="0" y="0" type="priority"/>\n' \
+            '<node id="B" x="120" y="0" type="priority" radius="2"/>\n' \
+            '<node id="C" x="35.15" y="-84.85" type="priority"/>'
+    edges = ('<edge id="AB" from="A" to="B" numLanes="2" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="2" speed="13.89"/>')
+    return _netconvert(folder, "acute_corner", nodes, edges, "--no-turnarounds", "true")
+
+
 def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
     """A->B->C->D on one lane; signals at B (always green) and, ``gap`` m later, at C (red
     for ``red_s`` s first, then green)."""

@@ -99,7 +99,7 @@ def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_pat
     summary, _ = run(nets["corner"], tmp_path / "run", density=0.0, duration=120.0,
                      ego={"route": ["AB", "BC"]})
     assert summary["route_completed"]
-    assert summary["no_lane_steps"] == 0
+    assert summary["no_lane_steps"] == 0 and summary["off_route_steps"] == 0
     assert summary["max_lane_offset_m"] <= 2.0
     assert 0.0 < summary["max_path_offset_m"] <= 2.0
 

@@ -9,6 +9,10 @@ import pytest
 from sumo_lpv.circuit import drive_circuit
 from sumo_lpv.config import ConfigError, scenario_from_dict
 from sumo_lpv.control.registry import NAMES
+from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.speed_profile import SpeedLimits
+from sumo_lpv.planning.synthetic import paper_circuit
+from sumo_lpv.planning.trajectory import Trajectory
 from sumo_lpv.plant_io import Robustness, apply_commands, plant_io, reset_io, sense
 from sumo_lpv.vehicle.disturbances import ActuatorLimits, PlantScale, SensorNoise
 from sumo_lpv.vehicle.model import PlantConstants, VehicleState
@@ -103,13 +107,26 @@ def test_nominal_circuit_beats_the_paper_cascade_and_is_smooth():
     m = drive_circuit("lpv").metrics
     paper = drive_circuit("lpv-paper").metrics
     assert m.rmse_lat_m <= 0.0052 and m.rmse_speed_mps <= 0.005
-    assert m.rms_lat_jerk_mps3 <= 1.0
-    # issue 14 asks <= 0.0025; the planned yaw rate steps at every clothoid end, and the
-    # cascade tracks its sideslip through a lag instead (CascadeParts.slip_lag): 0.0026
-    assert m.rmse_yaw_rate_radps <= 0.003
+    assert m.rms_lat_jerk_mps3 <= 1.0 and m.rmse_yaw_rate_radps <= 0.0025
     assert m.rmse_lat_m < paper.rmse_lat_m and m.rmse_speed_mps < paper.rmse_speed_mps
-    assert m.rms_lat_jerk_mps3 < 0.5 * paper.rms_lat_jerk_mps3
     assert m.saturated_steps == 0 and m.scheduling_clamped_steps == 0
+
+
+def test_the_planned_yaw_rate_has_no_steps_and_is_the_rate_of_the_planned_yaw():
+    params = VehicleParams()
+    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(params))
+    refs = [trajectory.reference(t) for t in trajectory.t]
+    yaw = np.array([r.yaw for r in refs])
+    omega = np.array([r.yaw_rate for r in refs])
+    dt = trajectory.dt
+    # the steady-state sideslip taken on the curvature itself steps by v dkappa/ds (b - c
+    # v^2) at every clothoid end: up to 0.05 rad/s in one 0.01 s sample on this circuit
+    assert np.abs(np.diff(omega)).max() < 0.005
+    assert np.gradient(yaw, dt)[1:-1] == pytest.approx(omega[1:-1], abs=1e-3)
+    steady = SteadySlip.of(params)  # where the curvature holds, the steady sideslip
+    arc = [r for r in refs if abs(r.curvature) > 0.01 and r.speed > 1.0]
+    assert max(abs(r.sideslip - r.curvature * (steady.b - steady.c * r.speed ** 2))
+               for r in arc[len(arc) // 2:len(arc) // 2 + 50]) < 1e-4
 
 
 def test_steering_delay_needs_the_prediction():
@@ -117,7 +134,10 @@ def test_steering_delay_needs_the_prediction():
     m = drive_circuit("lpv", delayed).metrics
     assert m.max_abs_lat_m < 0.1 and m.rmse_lat_m < 0.01
     paper = drive_circuit("lpv-paper", Robustness(actuators=ActuatorLimits(steer_delay_s=0.05)))
-    assert paper.metrics.max_abs_lat_m > 1.0  # diverges without it
+    # without it the steering oscillates against its limit for the rest of the lap (it
+    # diverged on the reference whose yaw rate stepped at every clothoid end)
+    bad = paper.metrics
+    assert bad.saturated_steps > 0.1 * bad.steps and bad.rms_lat_jerk_mps3 > 20.0
 
 
 def test_noisy_sensors():

@@ -19,6 +19,7 @@ from sumo_lpv.sumo.network import (
     path_offsets,
     random_route,
     read_net,
+    route_area,
     route_centerline,
     shortest_route,
 )
@@ -71,6 +72,30 @@ def test_a_turnaround_is_driven_from_the_outer_lanes_and_sharp_only_when_narrow(
             assert kappa < 0.7 * STEER_CURVATURE * 1.05
             assert 1.0 / kappa > 6.0
             assert offsets.max() < 1.7  # never beyond the road's outer lanes
+
+
+@pytest.mark.parametrize("name", ["corner", "acute"])
+def test_a_sharp_corner_is_rounded_within_the_steering_limit_and_2_m_of_the_lanes(nets, name):
+    net = read_net(nets[name])
+    path = smoothed(net, ["AB", "BC"]).path
+    # the curvature is the rate of the heading along the path, and the positions bend no
+    # more than it says (measured along the unsmoothed line, a 90 deg corner of 2 m kerb
+    # radius bent at 0.25 1/m while its curvature said 0.18)
+    assert np.gradient(path.heading, path.s) == pytest.approx(path.curvature, abs=1e-3)
+    dx, dy = np.gradient(path.x, path.s), np.gradient(path.y, path.s)
+    bend = np.abs(np.gradient(np.unwrap(np.arctan2(dy, dx)), path.s)).max()
+    assert bend <= 0.7 * STEER_CURVATURE * 1.05
+    assert path_offsets(net, ["AB", "BC"], path.x, path.y).max() <= 2.0
+
+
+def test_the_route_area_is_the_route_and_the_junctions_it_passes(nets):
+    net = read_net(nets["bus"])
+    area = route_area(net, ["AB", "BD", "DC", "CE"])
+    assert {"AB", "BD", "DC", "CE"} <= area and "BC" not in area
+    internal = {e.getID() for e in net.getEdges(withInternal=True)
+                if e.getFunction() == "internal"}
+    assert {e for e in internal if e.startswith((":B_", ":D_", ":C_"))} <= area
+    assert any(e.startswith(":B_") for e in area)
 
 
 def test_shortest_routes_avoid_turnarounds_where_another_way_exists(tmp_path):
@@ -143,3 +168,14 @@ def test_a_sumocfg_gives_the_seed_and_window_unless_the_command_line_does(nets, 
     assert scenario.sumocfg == cfg.resolve() and scenario.routes == ()
     given = load_scenario(cfg, {"seed": 5, "duration": 60.0})
     assert (given.seed, given.duration) == (5, 60.0)
+
+
+def test_a_step_on_an_edge_off_the_route_is_counted(nets):
+    from sumo_lpv.ego import StepRecord
+    from sumo_lpv.run import _book, _Books
+
+    area = route_area(read_net(nets["bus"]), ["AB", "BD", "DC", "CE"])
+    books = _Books()
+    for edge in ("AB", ":B_0", "BC", "", "CE", "BC"):  # "": on no lane, counted there
+        _book(books, StepRecord([], 0.0, False, False, edge == "", 0.0, "", edge), None, area)
+    assert books.off_route_steps == 2 and books.no_lane_steps == 1

@@ -235,12 +235,25 @@ def path_offsets(net, edges: list[str], x: np.ndarray, y: np.ndarray,
 
     lines = [lane.getShape() for e in edges for lane in net.getEdge(e).getLanes()
              if lane.allows(vclass)]
-    nodes = {net.getEdge(e).getToNode().getID() for e in edges[:-1]}
-    for edge in net.getEdges(withInternal=True):
-        if edge.getFunction() == "internal" and edge.getID()[1:].rsplit("_", 1)[0] in nodes:
-            lines += [lane.getShape() for lane in edge.getLanes() if lane.allows(vclass)]
+    for edge in _junction_edges(net, edges):
+        lines += [lane.getShape() for lane in edge.getLanes() if lane.allows(vclass)]
     road = shapely.MultiLineString([line for line in lines if len(line) > 1])
     return shapely.distance(road, shapely.points(np.asarray(x), np.asarray(y)))
+
+
+def _junction_edges(net, edges: list[str]) -> list:
+    """The internal edges of the junctions the route ``edges`` passes (all of them, not only
+    the ones of its own connections)."""
+    nodes = {net.getEdge(e).getToNode().getID() for e in edges[:-1]}
+    return [edge for edge in net.getEdges(withInternal=True)
+            if edge.getFunction() == "internal" and edge.getID()[1:].rsplit("_", 1)[0] in nodes]
+
+
+def route_area(net, edges: list[str]) -> frozenset[str]:
+    """IDs of the edges SUMO may report the ego on while it keeps to its route ``edges``:
+    those edges and the internal edges of the junctions between them. On any other edge,
+    moveToXY without keepRoute bit 1 makes that edge the ego's whole route."""
+    return frozenset(edges) | {edge.getID() for edge in _junction_edges(net, edges)}
 
 
 def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
