@@ -12,9 +12,12 @@ import math
 from abc import ABC, abstractmethod
 from typing import NamedTuple
 
+import numpy as np
+
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller, body_frame_errors
 from sumo_lpv.inner_loop import InnerLoop
+from sumo_lpv.lane_change import SWING_OUT_ROOM, LanePlan, Own, slow_lane
 from sumo_lpv.planning import junction
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
 from sumo_lpv.planning.progress import waiting_for
@@ -58,10 +61,10 @@ def reference_path(net, route: list[str], params: VehicleParams, planner: Planne
     from sumo_lpv.sumo.network import RouteError, route_centerline
 
     centre = route_centerline(net, route, vclass)
-    limit = MAX_CURVATURE_SHARE * math.tan(params.max_steer) / params.wheelbase
+    smoothing, limit = path_shaping(params, planner)
     path = ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
-                         centre.signals, centre.lights,
-                         smoothing=planner.curvature_smoothing / 2, max_curvature=limit)
+                         centre.signals, centre.lights, smoothing=smoothing,
+                         max_curvature=limit)
     s, curvature = path.sharpest()
     if curvature > SHARP_TOLERANCE * limit:
         before, after = _edges_around(path, s)
@@ -71,6 +74,12 @@ def reference_path(net, route: list[str], params: VehicleParams, planner: Planne
                          f"({full:.1f} m at full steering), on a road too narrow to round "
                          f"it out")
     return path
+
+
+def path_shaping(params: VehicleParams, planner: PlannerConfig) -> tuple[float, float]:
+    """(smoothing [m], largest curvature [1/m]) of the ego's reference paths."""
+    return (planner.curvature_smoothing / 2,
+            MAX_CURVATURE_SHARE * math.tan(params.max_steer) / params.wheelbase)
 
 
 def _edges_around(path: ReferencePath, s: float) -> tuple[str, str]:
@@ -175,19 +184,27 @@ class EgoDriver(Ego):
     def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  controller: Controller, params: VehicleParams, planner: PlannerConfig,
                  body: BodyGeometry | None = None, log_inner: bool = False,
-                 robustness: Robustness | None = None, seed: int = 1, *, net) -> None:
+                 robustness: Robustness | None = None, seed: int = 1,
+                 lanes: LanePlan | None = None, *, net) -> None:
         """``robustness``: the true plant, its sensors and actuators (default: the model,
-        exact and immediate); ``seed`` seeds the sensor noise; ``net``: the sumolib
+        exact and immediate); ``seed`` seeds the sensor noise; ``lanes``: the lane plan
+        that changes lane for speed (None: the path's lanes only); ``net``: the sumolib
         network SUMO runs (its junctions)."""
         super().__init__(backend, vehicle_id, path, params, planner, body)
         self.controller = controller
         self.log_inner = log_inner
         self.robustness = robustness or Robustness()
         self.seed = seed
+        self.lanes = lanes
         self._change_side = 0
         self._net = net
         self.junction_counts = junction.DecisionCounts()
         self.junctions: JunctionsAhead | None = None
+
+    @property
+    def lane_changes(self) -> int:
+        """Lane changes made for speed (``lane_change``)."""
+        return self.lanes.chooser.changes if self.lanes is not None else 0
 
     def start(self, dt: float) -> tuple[LocalPlanner, BicyclePlant, InnerLoop]:
         """Take control of the (inserted) vehicle where SUMO put it, standing; SUMO steps
@@ -219,6 +236,8 @@ class EgoDriver(Ego):
                                    self._change_side)
         light = self._signal()
         traffic = self._traffic(sur, light)
+        if self.lanes is not None and self.lanes.chooser.wants:
+            traffic = traffic._replace(leader_gap=sur.leader_gap - SWING_OUT_ROOM)
         planner.update(self.s, plant.x[3], traffic)
         steps = len(inner.log)
         distance = inner.run(steps)
@@ -236,6 +255,8 @@ class EgoDriver(Ego):
         edge, lane = path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
         backend.place(self.vehicle_id, x, y, yaw, speed, edge, ANY_LANE)
+        if self.lanes is not None:
+            self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane)
         return self._record(rows, distance, light, sur, traffic.yield_distance)
 
     def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
@@ -249,6 +270,30 @@ class EgoDriver(Ego):
         stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
         return traffic._replace(
             yield_distance=stop - front + self.planner_config.stop_line_margin)
+
+    def _change_lane(self, now: float, sur: Surroundings, light: SignalAhead | None,
+                     yield_distance: float, path_edge: str, path_lane: int) -> None:
+        """Change lane for speed when the lane plan says so (``lane_change``): only on
+        the path's own lane (no planned change under way), the path rebuilt from where
+        the reference car is, the planner, the inner loop and the controller kept."""
+        assert self.lanes is not None and self.planner is not None
+        if sur.edge.startswith(":") or (sur.edge, sur.lane_index) != (path_edge, path_lane):
+            return
+        s_ref = max(float(self.planner.car[0]), self.s)
+        limit = float(self.path.speed_limits[min(int(np.searchsorted(self.path.path.s, s_ref)),
+                                                 len(self.path.speed_limits) - 1)])
+        own = Own(self.speed, limit, sur.leader_gap, sur.leader_speed,
+                  min(light.distance if light else math.inf, yield_distance),
+                  self.planner_config.min_gap)
+        lanes = self.backend.neighbour_lanes(self.vehicle_id) if slow_lane(own) else []
+        path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index)
+        if path is not None:
+            self.path = path
+            self.planner.follow(path)
+            self.inner.follow()
+            self.controller.follow(path.path)
+            if self.junctions is not None:
+                self.junctions.follow()
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:
@@ -274,18 +319,30 @@ class JunctionsAhead:
     (``planning.junction``), counted in ``ego.junction_counts``."""
 
     def __init__(self, ego: EgoDriver, net) -> None:
-        from sumo_lpv.sumo.junctions import JunctionObserver, crossings
+        from sumo_lpv.sumo.junctions import JunctionObserver
 
         self.ego = ego
-        self.crossings = crossings(net, ego.path, ego.width)
+        self.net = net
         self.observer = JunctionObserver(ego.backend, ego.vehicle_id)
         p = ego.planner_config
         self.limits = (p.max_accel, p.max_decel, p.emergency_decel, p.min_gap, p.horizon)
+        self.follow()
+
+    def follow(self) -> None:
+        """The crossings of the ego's path as it is now (at the start, after a lane change
+        rebuilt it); those the ego has already left are skipped, not counted again."""
+        from sumo_lpv.sumo.junctions import crossings
+
+        ego = self.ego
+        self.crossings = crossings(self.net, ego.path, ego.width)
         cap = ego.planner.cap if ego.planner is not None else ego.path.speed_limits
         s = ego.path.path.s
         self.caps = [float(cap[(s >= c.entry) & (s <= c.exit)].min(initial=cap.max()))
                      for c in self.crossings]
-        self.next = 0  # the first crossing the ego has not left
+        rear = ego.s + ego.front - ego.length
+        # the first crossing the ego has not left
+        self.next = next((i for i, c in enumerate(self.crossings) if rear <= c.exit),
+                         len(self.crossings))
 
     def stop_at(self, front: float, speed: float, sur: Surroundings) -> float:
         """Where the front bumper (now at arc length ``front`` [m], ``speed`` [m/s]) must

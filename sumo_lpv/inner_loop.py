@@ -86,6 +86,12 @@ class InnerLoop:
         self.io = io or plant_io(Robustness(), controller.params, controller.sample_time_s)
         self.log = np.empty((steps, len(TRACKING_COLUMNS)))
         self._compiled: Callable[[int], float] | None = None
+        self.follow()
+
+    def follow(self) -> None:
+        """Drive along the planner's path as it is now (after ``LocalPlanner.follow``):
+        the compiled loop is bound to the new path, its compiled code is reused."""
+        planner, plant, controller = self.planner, self.plant, self.controller
         if isinstance(controller, LPVCascade):
             path = planner.path.path
             loop = CascadeLoop(plant.x, plant.constants, plant.substeps, planner.car,

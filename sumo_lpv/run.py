@@ -24,9 +24,17 @@ from sumo_lpv.columns import COLUMN
 from sumo_lpv.config import Scenario, scenario_to_dict
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import Ego, EgoDriver, StepRecord, SumoDrivenEgo, reference_path
+from sumo_lpv.ego import (
+    Ego,
+    EgoDriver,
+    StepRecord,
+    SumoDrivenEgo,
+    path_shaping,
+    reference_path,
+)
 from sumo_lpv.errors import RouteError, SimulationError, one_line
 from sumo_lpv.fleet import TRIPINFO, Fleet, fleet_summary
+from sumo_lpv.lane_change import LanePlan
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
 from sumo_lpv.planning.junction import JUNCTION_DECISIONS
@@ -258,9 +266,12 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
         ego = SumoDrivenEgo(backend, ego_id, path, params, scenario.planner,
                             design.settings.dynamic.sample_time_s, body)
     else:
+        lanes = LanePlan(net, route, scenario.ego.vclass,
+                         *path_shaping(params, scenario.planner))
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner",
-                        robustness=scenario.robustness, seed=scenario.seed, net=net)
+                        robustness=scenario.robustness, seed=scenario.seed, net=net,
+                        lanes=lanes)
     fleet = (Fleet(scenario, net, backend, params, body,
                    design.settings.dynamic.sample_time_s, ego_id)
              if scenario.fleet.enabled else None)
@@ -403,6 +414,9 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "off_route_steps": books.off_route_steps,
         "max_lane_offset_m": books.max_lane_offset,
         "max_path_offset_m": session.max_path_offset if session is not None else None,
+        "lane_changes": _lane_changes(log),
+        "speed_lane_changes": session.ego.lane_changes
+        if session is not None and isinstance(session.ego, EgoDriver) else None,
         "stuck_reason": books.stuck_reason,
         "saturated_steps": controller.saturation_count if controller else None,
         "scheduling_clamped_steps": controller.scheduling_clamped_count if controller
@@ -420,6 +434,16 @@ def _junction_summary(session: _Session | None) -> dict:
     counts = session.ego.junction_counts if session is not None else None
     return {f"junction_{kind}": counts.counts[kind] if counts is not None else None
             for kind in JUNCTION_DECISIONS}
+
+
+def _lane_changes(log: list[tuple]) -> int:
+    """Times SUMO had the ego on another lane of the same edge than one row before
+    (every lane change: planned, for speed, or SUMO's driver's own), from the second row
+    on (the first has the lane SUMO inserted the ego on, before it was placed)."""
+    edge, lane = COLUMN["edge"], COLUMN["lane"]
+    return sum(1 for a, b in itertools.pairwise(log[1:])
+               if a[edge] == b[edge] and not str(a[edge]).startswith(":")
+               and a[lane] != b[lane] and min(int(a[lane]), int(b[lane])) >= 0)
 
 
 def _safety_summary(scenario: Scenario, session: _Session | None) -> dict:

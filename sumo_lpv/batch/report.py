@@ -34,6 +34,7 @@ METRICS = (
     ("junction_yielded", "junctions yielded at (before the entry)"),
     ("junction_waited_in_junction", "junctions waited in (internal stop)"),
     ("junction_kept_clear", "junctions kept clear (queue beyond)"),
+    ("lane_changes", "lane changes"),
     ("mean_vehicles", "vehicles in the network"),
 )
 TRAFFIC_METRICS = (

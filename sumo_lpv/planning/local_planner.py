@@ -181,15 +181,20 @@ class LocalPlanner:
 
     def __init__(self, path: ReferencePath, limits: PlannerLimits, slip: SteadySlip | None,
                  dt: float, s0: float = 0.0) -> None:
-        self.path = path
         self.limits = limits
         self.slip = slip or NO_SLIP
         self.dt = dt
         self.car = np.array([s0, 0.0, 0.0])
         self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel])
-        self.cap = cap = np.minimum(path.speed_limits, speed_limit(path.path, limits.speed))
         self._stop_for_light = ""  # light we decided to stop for
-        plan = PlanState(self.car, self.target, path.path.s, cap, limits, self.end)
+        self.follow(path)
+
+    def follow(self, path: ReferencePath) -> None:
+        """Plan along ``path`` from now on (the same arc lengths where the reference car
+        is); the reference car, its target and the compiled planner are kept."""
+        self.path = path
+        self.cap = np.minimum(path.speed_limits, speed_limit(path.path, self.limits.speed))
+        plan = PlanState(self.car, self.target, path.path.s, self.cap, self.limits, self.end)
         self._plan = bind(plan_target, plan, per_call=(_NO_CONDITIONS,))
 
     @property

@@ -77,20 +77,43 @@ class ReferencePath:
         if cut.max() > CORNER_CUT:  # round those corners by the width of the road
             x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature)
             xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
-        self.path = ArcPath(s_smooth, xs, ys, heading, curvature)
-        self.length = self.path.length  # m
-        self._s = s_smooth.tolist()  # for the per-step label lookups
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)
-        self.speed_limits = limits[nearest]
-        self._labels = [(edges[idx[i]], lanes[idx[i]]) for i in nearest]
         # a stop line is the last point before a run of points carrying a signal
         marks = (-1,) * len(s_all) if signals is None else signals
-        self.stop_lines: list[StopLine] = []
+        stop_lines: list[StopLine] = []
         for j, mark in enumerate(marks):
             if mark >= 0 and (j == 0 or marks[j - 1] != mark):
                 at = float(np.interp(s_all[max(j - 1, 0)], s, s_smooth))
-                self.stop_lines.append(StopLine(at, *lights[mark]))
-        self._stop_s = [line.s for line in self.stop_lines]
+                stop_lines.append(StopLine(at, *lights[mark]))
+        self._hold(ArcPath(s_smooth, xs, ys, heading, curvature), limits[nearest],
+                   [(edges[idx[i]], lanes[idx[i]]) for i in nearest], stop_lines)
+
+    def _hold(self, path: ArcPath, speed_limits: np.ndarray, labels: list[tuple[str, int]],
+              stop_lines: list[StopLine]) -> None:
+        self.path = path
+        self.length = path.length  # m
+        self._s = path.s.tolist()  # for the per-step label lookups
+        self.speed_limits = speed_limits
+        self._labels = labels
+        self.stop_lines = stop_lines
+        self._stop_s = [line.s for line in stop_lines]
+
+    def joined(self, s: float, tail: ReferencePath) -> ReferencePath:
+        """This path up to arc length ``s`` [m], then ``tail`` (which starts where this
+        path is at ``s``): the same arc lengths, labels and stop lines up to ``s``."""
+        p, q = self.path, tail.path
+        i = int(np.searchsorted(p.s, s, side="left"))  # samples kept: p.s < s
+        turns = round((p.at(s)[2] - q.heading[0]) / (2 * math.pi))  # unwrap the heading
+        joined = ArcPath(np.concatenate((p.s[:i], s + q.s)), np.concatenate((p.x[:i], q.x)),
+                         np.concatenate((p.y[:i], q.y)),
+                         np.concatenate((p.heading[:i], q.heading + 2 * math.pi * turns)),
+                         np.concatenate((p.curvature[:i], q.curvature)))
+        lines = [line for line in self.stop_lines if line.s < s] + [
+            line._replace(s=line.s + s) for line in tail.stop_lines]
+        out = object.__new__(ReferencePath)
+        out._hold(joined, np.concatenate((self.speed_limits[:i], tail.speed_limits)),
+                  self._labels[:i] + tail._labels, lines)
+        return out
 
     def stop_line_after(self, s: float) -> StopLine | None:
         """The first stop line beyond arc length ``s``, if any."""

@@ -76,6 +76,17 @@ class LaneVehicle(NamedTuple):
     next_edges: tuple[str, ...]  # the next two edges of its route
 
 
+class NeighbourLane(NamedTuple):
+    """A lane beside the ego's, on the same edge, and who drives there nearest to it."""
+
+    side: int  # +1: to the left, -1: to the right
+    lane_index: int
+    leader_gap: float  # m, ego front bumper to the leader's rear bumper (inf: none)
+    leader_speed: float  # m/s
+    follower_gap: float  # m, the follower's front bumper to the ego's rear (inf: none)
+    follower_speed: float  # m/s
+
+
 class SumoBackend(Protocol):
     """What a run and an ego use of a running SUMO (sumo-lpv's frame and units)."""
 
@@ -129,6 +140,9 @@ class SumoBackend(Protocol):
 
     def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
         """The vehicles on a lane now."""
+
+    def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
+        """The lanes left and right of the vehicle's lane on its edge (none in junctions)."""
 
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
@@ -279,6 +293,32 @@ class ApiBackend:
                 gap = float(dist) + v.getMinGap(other) - own_length - v.getLength(other)
                 candidates.append((gap, speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
+
+    def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
+        """The lanes left and right of the vehicle's lane on its edge (none in junctions),
+        with the nearest leader and follower on each (getNeighbors: its distance is the
+        gap less the minimum gap of the one behind)."""
+        v = self.api.vehicle
+        edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")
+        if not lane or edge.startswith(":"):
+            return []
+        index, count = int(lane), int(self.api.edge.getLaneNumber(edge))
+        lanes = []
+        for side in (1, -1):
+            if not 0 <= index + side < count:
+                continue
+            ahead = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
+            leader = min(v.getNeighbors(vehicle_id, ahead), key=lambda n: n[1], default=None)
+            follower = min(v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]),
+                           key=lambda n: n[1], default=None)
+            lanes.append(NeighbourLane(
+                side, index + side,
+                float(leader[1]) + self._min_gap(vehicle_id) if leader else float("inf"),
+                float(v.getSpeed(leader[0])) if leader else 0.0,
+                float(follower[1]) + float(v.getMinGap(follower[0])) if follower
+                else float("inf"),
+                float(v.getSpeed(follower[0])) if follower else 0.0))
+        return lanes
 
     def _min_gap(self, vehicle_id: str) -> float:
         """The vehicle's minimum gap [m], as its type had it when first asked."""

@@ -166,53 +166,86 @@ def random_route(net, rng: np.random.Generator, min_length: float,
                      f"class '{vclass}' in {attempts} tries")
 
 
-def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> list[tuple[int, int]]:
-    """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP)
-    over the lanes and connections ``vclass`` may use; a lane shared with oncoming traffic
-    costs SHARED_LANE_COST per edge, so the plan keeps off it until a turn needs it.
+@dataclass(frozen=True)
+class _LaneCosts:
+    """The lane plan's dynamic programme over a route (see ``choose_lanes``)."""
 
-    The last edge is left by its rightmost-but-one allowed lane when it has several (a lane
-    that the background traffic turning right does not need), else by its allowed lane.
-    """
+    usable: list[list[int]]  # per edge, the lanes the vehicle class may use
+    links: list[list[tuple[int, int]]]  # per edge but the last, (lane, next edge's lane)
+    enter: list[list[float]]  # changes still needed entering edge k on lane j
+    leave: list[list[float]]  # changes still needed leaving edge k by lane i
+    shared: list[int]  # per edge, the lane shared with oncoming traffic (-1: none)
+    last: int  # the lane the last edge is left by
+
+    def cost(self, k: int, i: int) -> float:
+        """Of driving edge ``k`` on lane ``i``, in lane changes (a shared lane costs)."""
+        return SHARED_LANE_COST if i == self.shared[k] else 0.0
+
+
+def _lane_costs(net, edges: list[str], vclass: str) -> _LaneCosts:
+    """The backwards DP of ``choose_lanes``."""
     n = len(edges)
     lanes = [net.getEdge(e).getLaneNumber() for e in edges]
     usable = [allowed_lanes(net.getEdge(e), vclass) for e in edges]
-    # cost of an edge driven on a lane shared with oncoming traffic, in lane changes
-    shared = [shared_lane(net.getEdge(e)) for e in edges]
-
-    def cost(k: int, i: int) -> float:
-        return SHARED_LANE_COST if i == shared[k] else 0.0
-
     inf = float("inf")
-    # leave[k][i]: lane changes still needed when leaving edge k by lane i
     leave = [[inf] * lanes[k] for k in range(n)]
     last = usable[-1][min(1, len(usable[-1]) - 1)]
     leave[-1] = [abs(i - last) * 1e-3 if i in usable[-1] else inf for i in range(lanes[-1])]
-    # enter[k][j]: changes needed when entering edge k on lane j (change on k, then leave)
     enter = [[inf] * lanes[k] for k in range(n)]
-
-    def fill_enter(k):
-        for j in usable[k]:
-            enter[k][j] = cost(k, j) + min(abs(j - i) + cost(k, i) + leave[k][i]
-                                           for i in usable[k])
-
-    fill_enter(n - 1)
     links = [_lane_links(net, edges[k], edges[k + 1], usable[k], usable[k + 1], vclass)
              for k in range(n - 1)]
+    dp = _LaneCosts(usable, links, enter, leave,
+                    [shared_lane(net.getEdge(e)) for e in edges], last)
+
+    def fill_enter(k: int) -> None:
+        for j in usable[k]:
+            enter[k][j] = dp.cost(k, j) + min(abs(j - i) + dp.cost(k, i) + leave[k][i]
+                                              for i in usable[k])
+
+    fill_enter(n - 1)
     for k in range(n - 2, -1, -1):
         for i, j in links[k]:
             leave[k][i] = min(leave[k][i], enter[k + 1][j])
         fill_enter(k)
+    return dp
+
+
+def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
+                 first_lane: int | None = None) -> list[tuple[int, int]]:
+    """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP)
+    over the lanes and connections ``vclass`` may use; a lane shared with oncoming traffic
+    costs SHARED_LANE_COST per edge, so the plan keeps off it until a turn needs it.
+    ``first_lane``: the lane the first edge is entered by (default: the best one).
+
+    The last edge is left by its rightmost-but-one allowed lane when it has several (a lane
+    that the background traffic turning right does not need), else by its allowed lane.
+    """
+    dp = _lane_costs(net, edges, vclass)
+    usable, enter, leave, links = dp.usable, dp.enter, dp.leave, dp.links
     chosen = []
-    entry = min(usable[0], key=lambda j: (enter[0][j], abs(j - last)))
-    for k in range(n):
-        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + cost(k, i) + leave[k][i],
-                                                  abs(entry - i)))
+    entry = first_lane if first_lane is not None else min(
+        usable[0], key=lambda j: (enter[0][j], abs(j - dp.last)))
+    for k in range(len(edges)):
+        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + dp.cost(k, i)
+                                                  + leave[k][i], abs(entry - i)))
         chosen.append((entry, exit_lane))
-        if k + 1 < n:
+        if k + 1 < len(edges):
             options = [j for i, j in links[k] if i == exit_lane]
             entry = min(options, key=lambda j: (enter[k + 1][j], abs(j - exit_lane)))
     return chosen
+
+
+def through_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> dict[int, float]:
+    """The lanes of ``edges[0]`` that lead along the route with no lane change on that
+    edge (a connection to the next edge that the plan from that lane takes; every allowed
+    lane on the last edge), each with the lane changes the rest of the route then needs."""
+    dp = _lane_costs(net, edges, vclass)
+
+    def plan(i: int, e: int) -> float:  # changes from lane i of edges[0], left by lane e
+        return abs(i - e) + dp.cost(0, e) + dp.leave[0][e]
+
+    return {i: plan(i, i) for i in dp.usable[0]
+            if plan(i, i) < float("inf") and plan(i, i) <= min(plan(i, e) for e in dp.usable[0])}
 
 
 def _lane_links(net, a: str, b: str, lanes_a: list[int], lanes_b: list[int],
@@ -313,11 +346,11 @@ def _half_turn(tail: np.ndarray, target: np.ndarray, spacing: float) -> np.ndarr
 
 
 def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
-                     spacing: float = 0.5) -> Centerline:
+                     spacing: float = 0.5, first_lane: int | None = None) -> Centerline:
     """The centre-line of ``edges`` through the lanes and internal lanes ``vclass`` may use
-    (see module doc)."""
+    (see module doc), from ``first_lane`` of the first edge when given."""
     check_route(net, edges, vclass)
-    lanes = choose_lanes(net, edges, vclass)
+    lanes = choose_lanes(net, edges, vclass, first_lane)
     points: list[np.ndarray] = []
     speeds: list[np.ndarray] = []
     edge_ids: list[str] = []

@@ -1,0 +1,226 @@
+"""Tactical lane changes of the ego (speed gain), kept within its strategic lane plan.
+
+Where the ego's lane is slow (a leader within ``look_ahead`` that is standing or much
+slower than the lane allows) and a lane beside it on the same edge is faster, the ego
+changes to it when the gap checks pass: the target lane's leader far enough ahead, its
+follower far enough behind not to need to brake harder than ``FOLLOWER_DECEL``, room to
+finish the change before the slow leader and before the edge ends. Strategic: only to a
+lane that leads along the route (a connection to the next edge) and leaves the rest of
+the route no more lane changes than the lane it has (``network.through_lanes``), so the
+lanes its next turns need are still reached; the plan of the rest of the route is then
+chosen again from the new lane. Hysteresis: the gain must last ``DWELL`` s, and after a
+change none follows for ``COOLDOWN`` s, so the ego does not weave. While it waits for a
+gap it keeps ``SWING_OUT_ROOM`` more to its slow leader, to pull out from a standstill.
+
+The path is rebuilt from where the reference car is (``changed_path``): the same arc
+lengths, points and stop lines up to there, then a cosine blend from the old path into
+the new lane over ``change_length`` metres, then the new lane plan; no lateral jump.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.sumo.backend import FOLLOWER_WINDOW, NeighbourLane
+from sumo_lpv.sumo.network import Centerline
+
+CHANGE_TIME = 3.5  # s of driving that a lane change takes ...
+MIN_CHANGE_LENGTH = 15.0  # m, ... but never shorter ...
+MAX_CHANGE_LENGTH = 45.0  # m, ... nor longer than this
+LOOK_TIME = 4.0  # s: a leader within this time (or LOOK_MIN) makes the lane slow ...
+LOOK_MIN = 40.0  # m
+SPEED_GAIN = 3.0  # m/s: ... when the lane beside is expected this much faster
+SLOW_SHARE = 0.6  # of the lane's speed limit: a leader slower than this is slow
+DWELL = 1.0  # s the gain must last before the change
+COOLDOWN = 10.0  # s after a change before the next
+LEADER_TIME = 1.0  # s of the ego's speed as gap to the target lane's leader (plus min gap)
+FOLLOWER_TIME = FOLLOWER_WINDOW + 0.5  # s: farther than the planner's own follower check
+FOLLOWER_DECEL = 1.5  # m/s^2 the target lane's follower may need to slow down with
+CLEAR_SHARE = 0.75  # of the change length driven before the car is out of its lane
+EDGE_MARGIN = 10.0  # m of the edge left after the change
+# while a faster lane is wanted, the ego keeps this much more room to a slow leader, so
+# that it can still swing out from a standstill (a change of MIN_CHANGE_LENGTH)
+SWING_OUT_ROOM = CLEAR_SHARE * MIN_CHANGE_LENGTH + 1.0  # m
+SAME_PLAN = 0.5  # lane changes: a lane needing fewer more than this is as good
+BLEND_SPACING = 0.5  # m between the points of the blend
+
+
+def change_length(speed: float) -> float:
+    """Length [m] of a lane change at ``speed`` [m/s]."""
+    return min(max(CHANGE_TIME * speed, MIN_CHANGE_LENGTH), MAX_CHANGE_LENGTH)
+
+
+class Own(NamedTuple):
+    """The ego's own lane at one step."""
+
+    speed: float  # m/s of the ego
+    speed_limit: float  # m/s of its lane
+    leader_gap: float  # m, front bumper to the leader's rear bumper
+    leader_speed: float  # m/s
+    stop_distance: float  # m, front bumper to a stop line or yield point ahead (inf: none)
+    min_gap: float  # m, standing gap
+    edge_left: float = math.inf  # m, reference position to the end of the edge
+
+
+def slow_lane(own: Own) -> bool:
+    """A leader within the look-ahead (LOOK_TIME, at least LOOK_MIN) is slower than
+    SLOW_SHARE of the speed limit, and no stop line or yield point comes before it."""
+    look = max(LOOK_MIN, LOOK_TIME * own.speed)
+    return (own.leader_gap < look and own.leader_speed < SLOW_SHARE * own.speed_limit
+            and own.stop_distance >= own.leader_gap)
+
+
+def expected_speed(gap: float, speed: float, limit: float, look: float) -> float:
+    """What a lane lets the ego drive [m/s]: its leader's speed if within ``look`` m."""
+    return min(speed, limit) if gap < look else limit
+
+
+def gaps_allow(own: Own, lane: NeighbourLane, length: float) -> bool:
+    """The target lane's leader and follower leave room for the change, and the change
+    ends before the slow leader and the end of the edge."""
+    v = own.speed
+    brake = max(v * v - lane.leader_speed ** 2, 0.0) / (2.0 * FOLLOWER_DECEL)
+    leader_ok = lane.leader_gap >= own.min_gap + LEADER_TIME * v + brake
+    vf = lane.follower_speed
+    follower_ok = lane.follower_gap >= (own.min_gap + FOLLOWER_TIME * vf
+                                        + max(vf * vf - v * v, 0.0) / (2.0 * FOLLOWER_DECEL))
+    room = own.leader_gap >= own.min_gap + CLEAR_SHARE * length
+    return leader_ok and follower_ok and room and own.edge_left >= length + EDGE_MARGIN
+
+
+class LaneChooser:
+    """Decides, step by step, when the ego changes lane for speed (see module doc)."""
+
+    def __init__(self) -> None:
+        self.changes = 0  # lane changes made
+        self._gain_since: float | None = None  # s, since when a faster lane is there
+        self._last_change = -math.inf  # s
+
+    @property
+    def wants(self) -> bool:
+        """A faster lane is there: the ego waits for the gap (or the dwell) to change."""
+        return self._gain_since is not None
+
+    def choose(self, now: float, own: Own, lanes: list[NeighbourLane],
+               through: dict[int, float], current: int) -> int | None:
+        """The lane to change to now [SUMO lane index], or None.
+
+        ``lanes``: the lanes beside; ``through``: lanes leading along the route with the
+        lane changes each leaves (``network.through_lanes``); ``current``: the ego's lane.
+        """
+        target = self._faster_lane(own, lanes, through, current) \
+            if now - self._last_change >= COOLDOWN else None
+        if target is None:
+            self._gain_since = None
+            return None
+        if self._gain_since is None:
+            self._gain_since = now
+        if now - self._gain_since < DWELL - 1e-9:
+            return None
+        if not gaps_allow(own, target, change_length(own.speed)):
+            return None
+        self.changes += 1
+        self._last_change, self._gain_since = now, None
+        return target.lane_index
+
+    def _faster_lane(self, own: Own, lanes: list[NeighbourLane], through: dict[int, float],
+                     current: int) -> NeighbourLane | None:
+        """The lane beside that is faster by SPEED_GAIN and as good for the route."""
+        if not slow_lane(own) or current not in through:
+            return None
+        look = max(LOOK_MIN, LOOK_TIME * own.speed)
+        mine = expected_speed(own.leader_gap, own.leader_speed, own.speed_limit, look)
+        best, best_speed = None, mine + SPEED_GAIN
+        for lane in lanes:
+            if lane.lane_index not in through or \
+                    through[lane.lane_index] > through[current] + SAME_PLAN:
+                continue
+            speed = expected_speed(lane.leader_gap, lane.leader_speed, own.speed_limit, look)
+            if speed >= best_speed:
+                best, best_speed = lane, speed
+        return best
+
+
+def changed_path(path: ReferencePath, s_join: float, length: float, target: Centerline,
+                 smoothing: float, max_curvature: float) -> ReferencePath:
+    """``path`` up to arc length ``s_join`` [m], then a cosine blend over ``length`` m into
+    ``target`` (the centre-line of the new lane and the rest of the route, starting behind
+    or beside the join), then ``target``; the blend carries the labels of the target
+    points beside it. No stop line is taken from the edge the change is on (it is behind)."""
+    pts = target.points
+    u = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))))  # m
+    x0, y0 = path.path.at(s_join)[:2]
+    start = int(np.argmin(np.hypot(pts[:, 0] - x0, pts[:, 1] - y0)))
+    d = np.linspace(0.0, length, max(2, math.ceil(length / BLEND_SPACING) + 1))
+    old = np.array([path.path.at(s_join + di)[:2] for di in d])
+    along = u[start] + d
+    new = np.column_stack((np.interp(along, u, pts[:, 0]), np.interp(along, u, pts[:, 1])))
+    w = (0.5 - 0.5 * np.cos(np.pi * d / length))[:, None]
+    rest = int(np.searchsorted(u, along[-1], side="right"))
+    index = np.concatenate((np.minimum(np.searchsorted(u, along), len(u) - 1),
+                            np.arange(rest, len(u))))
+    edges = [target.edges[i] for i in index]
+    signals = tuple(-1 if e == edges[0] else target.signals[i]
+                    for e, i in zip(edges, index, strict=True))
+    tail = ReferencePath(np.vstack(((1 - w) * old + w * new, pts[rest:])),
+                         target.speed_limits[index], tuple(edges),
+                         tuple(target.lanes[i] for i in index), signals, target.lights,
+                         smoothing=smoothing, max_curvature=max_curvature)
+    return path.joined(s_join, tail)
+
+
+class LanePlan:
+    """The ego's lane plan over its ``route`` and its tactical changes (see module doc):
+    ``change`` decides and, when it changes lane, returns the rebuilt path."""
+
+    def __init__(self, net, route: list[str], vclass: str, smoothing: float,
+                 max_curvature: float) -> None:
+        """``smoothing`` [m] and ``max_curvature`` [1/m]: as the ego's reference path."""
+        self.net, self.route, self.vclass = net, route, vclass
+        self.smoothing, self.max_curvature = smoothing, max_curvature
+        self.chooser = LaneChooser()
+        self._k = 0  # index in ``route`` of the edge the ego was last on
+        self._through: dict[int, dict[int, float]] = {}
+        self._edge_end: dict[tuple[int, str], float] = {}  # (id of path, edge): end s [m]
+
+    def change(self, now: float, path: ReferencePath, s: float, own: Own,
+               lanes: list[NeighbourLane], edge: str, lane: int) -> ReferencePath | None:
+        """The path into the lane beside when the ego (at arc length ``s`` [m] of ``path``,
+        on ``lane`` of ``edge``) changes lane now, else None."""
+        k = self._index(edge)
+        if k is None:
+            return None
+        if k not in self._through:
+            from sumo_lpv.sumo.network import through_lanes
+
+            self._through[k] = through_lanes(self.net, self.route[k:], self.vclass)
+        own = own._replace(edge_left=self._end_of(path, s, edge) - s)
+        target = self.chooser.choose(now, own, lanes, self._through[k], lane)
+        if target is None:
+            return None
+        from sumo_lpv.sumo.network import route_centerline
+
+        centre = route_centerline(self.net, self.route[k:], self.vclass, first_lane=target)
+        return changed_path(path, s, change_length(own.speed), centre, self.smoothing,
+                            self.max_curvature)
+
+    def _index(self, edge: str) -> int | None:
+        """Index of ``edge`` in the route, at or after the last one (None: not on it)."""
+        if edge in self.route[self._k:]:
+            self._k = self.route.index(edge, self._k)
+            return self._k
+        return None
+
+    def _end_of(self, path: ReferencePath, s: float, edge: str) -> float:
+        """Arc length [m] where ``path`` leaves ``edge`` after ``s``."""
+        key = (id(path), edge)
+        if key not in self._edge_end:
+            end = s
+            while end < path.length and path.label(end)[0] == edge:
+                end += 1.0
+            self._edge_end = {key: min(end, path.length)}
+        return self._edge_end[key]
