@@ -147,19 +147,21 @@ class LaneChooser:
 
 def changed_path(path: ReferencePath, s_join: float, length: float, target: Centerline,
                  smoothing: float, max_curvature: float) -> ReferencePath:
-    """``path`` up to arc length ``s_join`` [m], then a cosine blend over ``length`` m into
-    ``target`` (the centre-line of the new lane and the rest of the route, starting behind
-    or beside the join), then ``target``; the blend carries the labels of the target
-    points beside it. No stop line is taken from the edge the change is on (it is behind)."""
+    """``path`` up to arc length ``s_join`` [m] (and on for twice ``smoothing``), then a
+    cosine blend over ``length`` m into ``target`` (the centre-line of the new lane and
+    the rest of the route, starting behind or beside the join), then ``target``; the
+    blend carries the labels of the target points beside it. No stop line is taken from
+    the edge the change is on (it is behind)."""
     pts = target.points
     u = np.concatenate(([0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))))  # m
     x0, y0 = path.path.at(s_join)[:2]
     start = int(np.argmin(np.hypot(pts[:, 0] - x0, pts[:, 1] - y0)))
-    d = np.linspace(0.0, length, max(2, math.ceil(length / BLEND_SPACING) + 1))
+    lead = 2.0 * smoothing  # m on the old path first, where the tail is not smoothed
+    d = np.linspace(0.0, lead + length, max(2, math.ceil((lead + length) / BLEND_SPACING) + 1))
     old = np.array([path.path.at(s_join + di)[:2] for di in d])
     along = u[start] + d
     new = np.column_stack((np.interp(along, u, pts[:, 0]), np.interp(along, u, pts[:, 1])))
-    w = (0.5 - 0.5 * np.cos(np.pi * d / length))[:, None]
+    w = (0.5 - 0.5 * np.cos(np.pi * np.clip((d - lead) / length, 0.0, 1.0)))[:, None]
     rest = int(np.searchsorted(u, along[-1], side="right"))
     index = np.concatenate((np.minimum(np.searchsorted(u, along), len(u) - 1),
                             np.arange(rest, len(u))))

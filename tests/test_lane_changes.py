@@ -1,0 +1,156 @@
+"""Tactical lane changes: the decision and its hysteresis, the rebuilt path (no SUMO), and
+on a small two-lane road a lane blocked by a stopped car (libsumo)."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from sumo_lpv.config import load_scenario
+from sumo_lpv.lane_change import (
+    COOLDOWN,
+    DWELL,
+    LaneChooser,
+    Own,
+    changed_path,
+)
+from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.run import execute
+from sumo_lpv.sumo.backend import NeighbourLane
+from sumo_lpv.sumo.network import Centerline
+
+LANE_WIDTH = 3.2  # m
+
+
+def _line(y: float, lane: int, signal_at: float | None = None) -> Centerline:
+    """A straight centre-line along x from 0 to 300 m at ``y``, on edge E, lane ``lane``;
+    a signal from ``signal_at`` on."""
+    x = np.arange(0.0, 300.01, 0.5)
+    signals = tuple(0 if signal_at is not None and xi >= signal_at else -1 for xi in x)
+    return Centerline(np.column_stack((x, np.full_like(x, y))), np.full(len(x), 13.89),
+                      ("E",) * len(x), (lane,) * len(x), signals, (("tl", 2),))
+
+
+def _path(line: Centerline) -> ReferencePath:
+    return ReferencePath(line.points, line.speed_limits, line.edges, line.lanes,
+                         line.signals, line.lights, smoothing=2.0, max_curvature=0.15)
+
+
+def test_the_rebuilt_path_keeps_what_is_behind_and_has_no_lateral_jump():
+    old = _path(_line(0.0, 0, signal_at=20.0))
+    new = changed_path(old, 100.0, 30.0, _line(LANE_WIDTH, 1, signal_at=250.0),
+                       smoothing=2.0, max_curvature=0.15)
+    p, q = old.path, new.path
+    kept = p.s < 100.0
+    assert np.array_equal(q.s[:kept.sum()], p.s[kept])  # same arc lengths, same points
+    assert np.array_equal(q.x[:kept.sum()], p.x[kept]) and np.array_equal(q.y[:kept.sum()],
+                                                                         p.y[kept])
+    step = np.hypot(np.diff(q.x), np.diff(q.y))
+    assert step.max() < 0.3  # samples 0.25 m apart: nowhere a jump
+    assert np.all(np.diff(q.y) >= -1e-9)  # moves across once, never back
+    assert abs(q.y[q.s < 100.0]).max() == 0.0
+    # on the new lane once the lead-in (4 m), the change and the smoothing are behind
+    assert np.allclose(q.y[q.s > 140.0], LANE_WIDTH, atol=1e-3)
+    assert abs(q.heading).max() < math.atan(LANE_WIDTH * math.pi / (2 * 30.0)) + 0.01
+    assert abs(q.curvature).max() < 1.2 * LANE_WIDTH * math.pi ** 2 / (2 * 30.0 ** 2)
+    for s in (99.9, 100.0, 100.1):  # the reference at the join is where it was
+        assert np.allclose(q.at(s)[:3], p.at(s)[:3], atol=1e-4)
+    assert new.label(50.0) == ("E", 0) and new.label(115.0) == ("E", 1)
+    assert new.stop_lines[0] == old.stop_lines[0]
+    # the change's own edge carries no stop line of the target: only the one behind
+    assert len(new.stop_lines) == 1
+    assert new.project(150.0, LANE_WIDTH, 140.0) == pytest.approx(150.0, abs=0.5)
+
+
+def _own(speed: float = 8.0, leader_gap: float = 30.0, leader_speed: float = 0.0) -> Own:
+    return Own(speed, 13.89, leader_gap, leader_speed, math.inf, 2.5, edge_left=200.0)
+
+
+def _free_left(follower_gap: float = math.inf, follower_speed: float = 0.0) -> NeighbourLane:
+    return NeighbourLane(1, 1, math.inf, 0.0, follower_gap, follower_speed)
+
+
+THROUGH = {0: 0.0, 1: 0.0}
+
+
+def test_a_standing_leader_with_a_free_lane_beside_changes_after_the_dwell_only():
+    chooser = LaneChooser()
+    times = np.arange(0.0, DWELL + 0.55, 0.1)
+    steps = [chooser.choose(t, _own(), [_free_left()], THROUGH, 0) for t in times]
+    changed = [t for t, lane in zip(times, steps, strict=True) if lane is not None]
+    assert len(changed) == 1 and DWELL - 1e-6 <= changed[0] <= DWELL + 0.15
+    assert steps[list(times).index(changed[0])] == 1 and chooser.changes == 1
+
+
+def test_no_second_change_within_the_cooldown_so_it_does_not_weave():
+    chooser = LaneChooser()
+    t = 0.0
+    while chooser.choose(t, _own(), [_free_left()], THROUGH, 0) is None:
+        t += 0.1
+    back = NeighbourLane(-1, 0, math.inf, 0.0, math.inf, 0.0)
+    later = [chooser.choose(t + dt, _own(), [back], THROUGH, 1)
+             for dt in np.arange(0.1, COOLDOWN - 0.05, 0.1)]
+    assert later == [None] * len(later) and chooser.changes == 1
+
+
+def test_a_fast_follower_close_behind_on_the_target_lane_is_waited_for():
+    chooser = LaneChooser()
+    close = [chooser.choose(t, _own(), [_free_left(20.0, 13.0)], THROUGH, 0)
+             for t in np.arange(0.0, 5.0, 0.1)]
+    assert close == [None] * len(close) and chooser.wants  # still wants the lane
+    assert chooser.choose(5.0, _own(), [_free_left(150.0, 13.0)], THROUGH, 0) == 1
+
+
+@pytest.mark.parametrize("through", [{0: 0.0}, {0: 0.0, 1: 1.0}])
+def test_never_to_a_lane_off_the_route_or_one_that_needs_more_changes(through):
+    chooser = LaneChooser()
+    assert all(chooser.choose(t, _own(), [_free_left()], through, 0) is None
+               for t in np.arange(0.0, 5.0, 0.1))
+
+
+def test_no_change_for_a_leader_moving_near_the_limit_or_too_close_to_swing_out():
+    chooser = LaneChooser()
+    fast = [chooser.choose(t, _own(leader_speed=12.0), [_free_left()], THROUGH, 0)
+            for t in np.arange(0.0, 5.0, 0.1)]
+    tight = [chooser.choose(t, _own(speed=0.0, leader_gap=5.0), [_free_left()], THROUGH, 0)
+             for t in np.arange(0.0, 5.0, 0.1)]
+    assert fast == [None] * len(fast) and tight == [None] * len(tight)
+
+
+BLOCKER = ('<vehicle id="broken" route="r" depart="0" departPos="150" departLane="1">'
+           '<stop lane="AB_1" endPos="160" duration="10000"/></vehicle>\n')
+# fast cars on the free lane that keep their lane (SUMO's lane-change model off for them)
+FAST = ('<vType id="fast" maxSpeed="13.89" lcStrategic="0" lcSpeedGain="0" lcKeepRight="0" '
+        'lcCooperative="0"/>\n' + "".join(
+            f'<vehicle id="fast{t}" type="fast" depart="{t}" departLane="0" '
+            f'departSpeed="max"><route edges="AB BC"/></vehicle>\n' for t in (6, 8, 10)))
+
+
+def _blocked_run(nets, tmp_path, traffic: str) -> dict:
+    """The ego on AB BC (its plan: lane 1) with a car stopped on AB_1 at 160 m."""
+    routes = tmp_path / "blocked.rou.xml"
+    routes.write_text(f'<routes>\n<route id="r" edges="AB BC"/>\n{traffic}</routes>\n')
+    scenario = load_scenario(nets["straight"], {
+        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 30.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC"]}})
+    return execute(scenario, tmp_path / "run").summary
+
+
+def test_a_lane_blocked_by_a_stopped_car_is_left_for_the_free_one_and_passed(nets, tmp_path):
+    summary = _blocked_run(nets, tmp_path, BLOCKER)
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["speed_lane_changes"] == 1 and summary["lane_changes"] == 1
+    assert summary["no_lane_steps"] == 0 and summary["rmse_lat_m"] < 0.05
+
+
+def test_with_fast_followers_on_the_free_lane_the_ego_waits_for_the_gap(nets, tmp_path):
+    summary = _blocked_run(nets, tmp_path, BLOCKER + FAST)
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["speed_lane_changes"] == 1
+    trips = {t.get("id"): t for t in ET.parse(tmp_path / "run" / "tripinfo.xml").getroot()}
+    for car in ("fast6", "fast8", "fast10"):  # none of them had to slow down for the ego
+        assert float(trips[car].get("timeLoss")) < 0.5, car
+    assert summary["ssm_serious_conflicts"] == 0
