@@ -56,8 +56,11 @@ def test_the_rebuilt_path_keeps_what_is_behind_and_has_no_lateral_jump():
     assert np.allclose(q.y[q.s > 140.0], LANE_WIDTH, atol=1e-3)
     assert abs(q.heading).max() < math.atan(LANE_WIDTH * math.pi / (2 * 30.0)) + 0.01
     assert abs(q.curvature).max() < 1.2 * LANE_WIDTH * math.pi ** 2 / (2 * 30.0 ** 2)
-    for s in (99.9, 100.0, 100.1):  # the reference at the join is where it was
-        assert np.allclose(q.at(s)[:3], p.at(s)[:3], atol=1e-4)
+    for s in (99.9, 100.0, 100.1):  # the reference at the join is where it was: the same
+        # point; the heading to 1e-3 rad (the tail's heading smoothing reaches 2 sigma back
+        # from the blend, into the 4 m lead-in: 1.9e-4 rad)
+        assert np.allclose(q.at(s)[:2], p.at(s)[:2], atol=1e-4)
+        assert abs(q.at(s)[2] - p.at(s)[2]) < 1e-3
     assert new.label(50.0) == ("E", 0) and new.label(115.0) == ("E", 1)
     assert new.stop_lines[0] == old.stop_lines[0]
     # the change's own edge carries no stop line of the target: only the one behind
