@@ -243,13 +243,14 @@ def _curvature(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def _smooth(x, y, sigma, ramp):
     """The points (x, y) smoothed with a Gaussian of ``sigma`` samples (blended by
-    ``ramp``), the arc length of the smoothed line, its heading (smoothed by sigma / 2)
-    and the curvature as that heading's derivative along that arc length, so that the
-    curvature integrates to the heading (a corner shortens the line: measured along the
-    unsmoothed line's arc length, a 3.5 m-radius corner looked like a 6 m one)."""
+    ``ramp``), the arc length of the smoothed line, its heading (the line's own tangent:
+    smoothing the heading once more made it lean off the line where the curvature changes,
+    the paper circuit in SUMO 0.0029 -> 0.0051 m lateral RMSE) and the curvature as that
+    heading's derivative along that arc length, so that the curvature integrates to the
+    heading (a corner shortens the line: measured along the unsmoothed line's arc length,
+    a 3.5 m-radius corner looked like a 6 m one)."""
     xs = ramp * gaussian_filter1d(x, sigma, mode="nearest") + (1 - ramp) * x
     ys = ramp * gaussian_filter1d(y, sigma, mode="nearest") + (1 - ramp) * y
     arc = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
     heading = np.unwrap(np.arctan2(np.gradient(ys), np.gradient(xs)))
-    heading = gaussian_filter1d(heading, sigma / 2, mode="nearest")
     return xs, ys, arc, heading, np.gradient(heading, arc)
