@@ -100,11 +100,14 @@ def test_slow_leader_is_followed_with_a_positive_gap(networks, tmp_path):
         '<routes>\n<vType id="slow" maxSpeed="3.0" sigma="0" lcKeepRight="0" '
         'lcSpeedGain="0" lcStrategic="-1"/>\n<route id="r" edges="AB BC"/>\n'
         '<vehicle id="lead" type="slow" route="r" depart="0" departPos="60" departLane="1" '
+        'departSpeed="0"/>\n'
+        # the same beside it: no faster lane to change to for speed (``lane_change``)
+        '<vehicle id="beside" type="slow" route="r" depart="0" departPos="60" departLane="0" '
         'departSpeed="0"/>\n</routes>\n')
     summary, rows = run(networks["straight"], tmp_path, density=0.0, duration=100.0,
                         routes=[str(folder / "leader.rou.xml")],
                         ego={"route": ["AB", "BC"], "depart": 2.0})
-    assert summary["collisions"] == 0
+    assert summary["collisions"] == 0 and summary["speed_lane_changes"] == 0
     gap = col(rows, "leader_gap_m")
     following = np.isfinite(gap)
     assert following.sum() > 200  # it caught up and followed for at least 20 s
