@@ -6,6 +6,7 @@ import pytest
 
 from sumo_lpv.sumo.ssm import read_safety_measures
 
+INVALID = "-" + str(int(1.7976931348623157e308)) + ".00"  # -DBL_MAX as SUMO prints it
 LOG = """<?xml version="1.0" encoding="UTF-8"?>
 <SSMLog>
     <conflict begin="118.00" end="136.00" ego="ego" foe="bg20">
@@ -18,6 +19,11 @@ LOG = """<?xml version="1.0" encoding="UTF-8"?>
         <maxDRAC time="127.00" position="-4.80,962.70" type="3" value="0.98" speed="0.00"/>
         <PET time="130.00" position="1,2" type="9" value="0.60" speed="3.0"/>
     </conflict>
+    <conflict begin="140.00" end="146.00" ego="ego" foe="bg31">
+        <minTTC time="NA" position="NA" type="NA" value="NA" speed="NA"/>
+        <maxDRAC time="141.00" position="5.0,6.0" type="2" value="0.50" speed="3.0"/>
+        <PET time="142.00" position="5.0,6.0" type="9" value="{invalid}" speed="3.0"/>
+    </conflict>
     <conflict begin="118.00" end="136.00" ego="bg20" foe="ego">
         <minTTC time="122.00" position="620.48,560.62" type="3" value="1.77" speed="0.00"/>
         <maxDRAC time="122.00" position="620.48,560.62" type="3" value="3.21" speed="0.00"/>
@@ -29,16 +35,17 @@ LOG = """<?xml version="1.0" encoding="UTF-8"?>
         <PET time="NA" position="NA" type="NA" value="NA" speed="NA"/>
     </conflict>
 </SSMLog>
-"""
+""".replace("{invalid}", INVALID)
 
 
 def test_conflicts_of_the_ego_only_and_the_worst_of_each_measure(tmp_path):
     path = tmp_path / "ssm.xml"
     path.write_text(LOG)
     m = read_safety_measures(path, "ego")
-    # the third is bg20's own log of its encounter with the ego (counted once, by the
-    # ego's device), the fourth is between two other vehicles
-    assert m.conflicts == 2
+    # the third's PET of -DBL_MAX (SUMO's "invalid") is no measure, let alone a serious
+    # one; the fourth is bg20's own log of its encounter with the ego (counted once, by
+    # the ego's device), the fifth is between two other vehicles
+    assert m.conflicts == 3
     assert m.serious_conflicts == 1  # PET 0.6 s; TTC 1.77 s is above 1.5 s
     assert m.min_ttc_s == pytest.approx(1.77)
     assert m.min_pet_s == pytest.approx(0.60)

@@ -79,4 +79,6 @@ def _value(conflict: ET.Element, measure: str) -> float | None:
         value = float(text)
     except ValueError:  # "NA": not measured in this conflict
         return None
-    return value if math.isfinite(value) else None
+    # SUMO writes its INVALID_DOUBLE (-DBL_MAX, -1.79e308) where it could not compute a
+    # measure (seen for PET of a moveToXY ego); every measure here is >= 0
+    return value if math.isfinite(value) and value >= 0.0 else None
