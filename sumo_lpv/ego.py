@@ -234,6 +234,8 @@ class EgoDriver(Ego):
         backend, path = self.backend, self.path
         sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
                                    self._change_side)
+        if self.junctions is not None:
+            sur = self.junctions.with_leader_turning_off(self.s + self.front, sur)
         light = self._signal()
         traffic = self._traffic(sur, light)
         if self.lanes is not None and self.lanes.chooser.wants:
@@ -343,6 +345,21 @@ class JunctionsAhead:
         # the first crossing the ego has not left
         self.next = next((i for i, c in enumerate(self.crossings) if rear <= c.exit),
                          len(self.crossings))
+
+    def with_leader_turning_off(self, front: float, sur: Surroundings) -> Surroundings:
+        """``sur`` with, as its leader, a nearer car that turns off the ego's way at a
+        junction within the horizon but still stands in it (``JunctionObserver``; the front
+        bumper at arc length ``front`` [m])."""
+        horizon = self.limits[-1]
+        for crossing in self.crossings[self.next:]:
+            if crossing.entry - front > horizon:
+                break
+            found = self.observer.leader_turning_off(crossing, self.ego.width)
+            if found is not None and found[1] - front < sur.leader_gap:
+                car, rear, speed = found
+                return sur._replace(leader_id=car, leader_gap=max(rear - front, 0.0),
+                                    leader_speed=speed)
+        return sur
 
     def stop_at(self, front: float, speed: float, sur: Surroundings) -> float:
         """Where the front bumper (now at arc length ``front`` [m], ``speed`` [m/s]) must

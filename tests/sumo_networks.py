@@ -154,15 +154,20 @@ def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
                        "0", "--no-internal-links", "false")
 
 
-def crossroads(folder: Path) -> Path:
-    """A priority crossroads C of one-lane roads, 200 m arms: W<->C<->E the major road,
-    N<->C<->S the minor one (it yields); a left turn W->C->N waits for the oncoming E->W
-    traffic at its internal stop."""
+def crossroads(folder: Path, minor_lanes: int = 1) -> Path:
+    """A priority crossroads C, 200 m arms: W<->C<->E the major road of one lane each way,
+    N<->C<->S the minor one (it yields) of ``minor_lanes``; a left turn W->C->N waits for
+    the oncoming E->W traffic at its internal stop (with a wide minor road, far enough into
+    the junction that a car waiting there has left its first internal lane)."""
     arms = (("W", -200, 0), ("E", 200, 0), ("N", 0, 200), ("S", 0, -200))
     nodes = '<node id="C" x="0" y="0" type="priority"/>\n' + "\n".join(
         f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in arms)
-    edges = "\n".join(
-        f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89" '
-        f'priority="{2 if "W" in a + b or "E" in a + b else 1}"/>'
-        for n, _, _ in arms for a, b in ((n, "C"), ("C", n)))
-    return _netconvert(folder, "crossroads", nodes, edges, "--no-turnarounds", "true")
+
+    def edge(a: str, b: str) -> str:
+        major = "W" in a + b or "E" in a + b
+        return (f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{1 if major else minor_lanes}"'
+                f' speed="13.89" priority="{2 if major else 1}"/>')
+
+    edges = "\n".join(edge(a, b) for n, _, _ in arms for a, b in ((n, "C"), ("C", n)))
+    return _netconvert(folder, f"crossroads{minor_lanes}", nodes, edges, "--no-turnarounds",
+                       "true")

@@ -193,6 +193,26 @@ def test_a_left_turn_across_oncoming_traffic_over_20_seeds(crossroads, tmp_path)
     assert waited >= 5  # the stream is dense enough to make it wait in many of them
 
 
+def test_the_ego_stays_behind_a_car_that_waits_to_turn_off_its_way(tmp_path):
+    """A car ahead turns left across a dense oncoming stream and waits at its internal stop,
+    its front on the turn's second internal lane, its rear still in the ego's way: SUMO's
+    getLeader no longer reports it (with that leader only, the ego hit it at 25 s). The
+    ego, going straight, stays behind it and passes once it has turned."""
+    import sumo_networks
+
+    net = sumo_networks.crossroads(tmp_path / "net", minor_lanes=3)
+    oncoming = ('<flow id="oncoming" begin="0" end="30" period="1" from="EC" to="CW" '
+                'departSpeed="max"/>')
+    turner = ('<vehicle id="turner" depart="5" departSpeed="max">'
+              '<route edges="WC CN"/></vehicle>')
+    summary, rows = drive(net, tmp_path / "run", flows(tmp_path, oncoming, turner), 1,
+                          route=["WC", "CE"], depart=8.0)
+    assert summary["collisions"] == 0, summary["collision_events"]
+    assert summary["status"] == "completed"
+    before = rows[(rows[:, 1] > -40.0) & (rows[:, 1] < 0.0)]
+    assert before[:, 3].min() < 0.5  # it stood behind the turning car
+
+
 def test_on_the_priority_road_the_ego_waits_for_a_foe_that_does_not_yield(crossroads,
                                                                           tmp_path):
     """Minor-road cars that ignore their yield sign cross in front of the ego: it waits."""

@@ -73,6 +73,7 @@ class LaneVehicle(NamedTuple):
     speed: float  # m/s
     accel: float  # m/s^2
     length: float  # m
+    width: float  # m
     next_edges: tuple[str, ...]  # the next two edges of its route
 
 
@@ -339,7 +340,8 @@ class ApiBackend:
             route, k = v.getRoute(other), v.getRouteIndex(other)
             found.append(LaneVehicle(other, length - float(v.getLanePosition(other)),
                                      float(v.getSpeed(other)), float(v.getAcceleration(other)),
-                                     float(v.getLength(other)), tuple(route[k + 1:k + 3])))
+                                     float(v.getLength(other)), float(v.getWidth(other)),
+                                     tuple(route[k + 1:k + 3])))
         return found
 
     def link_state(self, tls_id: str, link_index: int) -> str:
