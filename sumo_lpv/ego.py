@@ -35,12 +35,14 @@ STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
-# the placement hint is the path's edge with no lane: SUMO maps the car onto the lane of
-# that edge nearest to it, the one it is on. With the path's planned lane as the hint,
-# SUMO kept the car on the planned lane while the path still ran beside it (after a
+# the placement hint on an edge is the path's edge with no lane: SUMO maps the car onto
+# the lane of that edge nearest to it, the one it is on. With the path's planned lane as the
+# hint, SUMO kept the car on the planned lane while the path still ran beside it (after a
 # corner, during a lane change): 41 rows more than OFF_LANE from the reported lane's
-# centre on the default barcelona_grid run; with no lane hint, none
+# centre on the default barcelona_grid run; with no lane hint, none. Inside a junction the
+# hint is the path's internal lane (``placement_hint``)
 ANY_LANE = -1
+SWING_OUT_DECEL_SHARE = 0.5  # of max_decel: the braking that keeps a swing-out room
 
 
 def planner_limits(p: PlannerConfig, front: float = 0.0) -> PlannerLimits:
@@ -151,6 +153,17 @@ class Ego(ABC):
         return signal_ahead(self.backend, self.path, self.s + self.front,
                             self.planner_config.horizon)
 
+    def placement_hint(self) -> tuple[str, int]:
+        """The edge and lane for ``SumoBackend.place``: the path's where the front bumper is
+        (the point SUMO maps), the lane only inside a junction. There SUMO scores lanes by
+        distance and heading, and internal lanes of one incoming lane start alike: without
+        the path's own lane as the hint, SUMO had the ego turning left on the straight
+        lane beside (barcelona_grid, density 120, seed 6, ``:d12_8_1`` for ``:d12_10_0``),
+        following that lane's leaders and seen by that lane's foes. SUMO keeps a lane hint
+        only within half its width of the bumper."""
+        edge, lane = self.path.label(self.s + self.front)
+        return edge, lane if edge.startswith(":") else ANY_LANE
+
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
                 sur: Surroundings, yield_distance: float = float("inf")) -> StepRecord:
         """The step's record; remembers ``light`` for the next red-light check
@@ -235,11 +248,11 @@ class EgoDriver(Ego):
         sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
                                    self._change_side)
         if self.junctions is not None:
-            sur = self.junctions.with_leader_turning_off(self.s + self.front, sur)
+            sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
         light = self._signal()
         traffic = self._traffic(sur, light)
         if self.lanes is not None and self.lanes.chooser.wants:
-            traffic = traffic._replace(leader_gap=sur.leader_gap - SWING_OUT_ROOM)
+            traffic = traffic._replace(leader_gap=sur.leader_gap - self._swing_out_room(sur))
         planner.update(self.s, plant.x[3], traffic)
         steps = len(inner.log)
         distance = inner.run(steps)
@@ -256,10 +269,20 @@ class EgoDriver(Ego):
         self.speed = speed
         edge, lane = path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
-        backend.place(self.vehicle_id, x, y, yaw, speed, edge, ANY_LANE)
+        backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
         if self.lanes is not None:
             self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane)
         return self._record(rows, distance, light, sur, traffic.yield_distance)
+
+    def _swing_out_room(self, sur: Surroundings) -> float:
+        """The room [m] to keep, beyond the usual gap, behind a slow leader to pull out from
+        a standstill (``SWING_OUT_ROOM``), as far as a gentle stop (SWING_OUT_DECEL_SHARE of
+        the braking limit) still keeps it: asked for all at once close behind the leader,
+        it put the stop behind the reference car, which then stood at once (barcelona,
+        density 120, seed 4: 3.8 -> 0 m/s in one step)."""
+        p = self.planner_config
+        braking = self.speed * self.speed / (2.0 * SWING_OUT_DECEL_SHARE * p.max_decel)
+        return min(SWING_OUT_ROOM, max(sur.leader_gap - p.min_gap - braking, 0.0))
 
     def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
         """``traffic_of`` with the stop the junctions ahead ask for (the planner stops
@@ -346,18 +369,18 @@ class JunctionsAhead:
         self.next = next((i for i, c in enumerate(self.crossings) if rear <= c.exit),
                          len(self.crossings))
 
-    def with_leader_turning_off(self, front: float, sur: Surroundings) -> Surroundings:
-        """``sur`` with, as its leader, a nearer car that turns off the ego's way at a
-        junction within the horizon but still stands in it (``JunctionObserver``; the front
-        bumper at arc length ``front`` [m])."""
+    def with_leader_in_junction(self, front: float, sur: Surroundings) -> Surroundings:
+        """``sur`` with, as its leader, a nearer car in the ego's way inside a junction
+        within the horizon that SUMO's leader misses (``JunctionObserver.leader_in_junction``;
+        the front bumper at arc length ``front`` [m])."""
         horizon = self.limits[-1]
         for crossing in self.crossings[self.next:]:
             if crossing.entry - front > horizon:
                 break
-            found = self.observer.leader_turning_off(crossing, self.ego.width)
+            found = self.observer.leader_in_junction(crossing, front, self.ego.width)
             if found is not None and found[1] - front < sur.leader_gap:
                 car, rear, speed = found
-                return sur._replace(leader_id=car, leader_gap=max(rear - front, 0.0),
+                return sur._replace(leader_id=car, leader_gap=rear - front,
                                     leader_speed=speed)
         return sur
 

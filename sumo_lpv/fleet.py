@@ -78,7 +78,7 @@ class FleetDriver(EgoDriver):
         edge, lane = self.path.label(s)
         sur = self.sur
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
-        self.backend.place(self.vehicle_id, x, y, yaw, speed, edge, lane)
+        self.backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
         record = self._record([], distance, self.light, sur)
         return record.passed_red, record.off_lane
 

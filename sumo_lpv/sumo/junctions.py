@@ -32,8 +32,8 @@ from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import LaneVehicle, SumoBackend
 
 STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
-DIVERGING_STEP = 0.25  # m, between the points of a diverging link that are looked up
-SIDE_CLEARANCE = 0.3  # m: a car on a diverging link nearer to the ego's corridor is ahead
+LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
+SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is ahead of it
 
 
 class Watch(NamedTuple):
@@ -57,10 +57,10 @@ class Conflict(NamedTuple):
     foe_yields: bool  # by the junction's response bits, signals aside
 
 
-class Diverging(NamedTuple):
-    """A link that leaves the ego's incoming lane for another way (a turn the ego does not
+class SharedStart(NamedTuple):
+    """A link that leaves the ego's incoming lane (the ego's own, or a turn it does not
     take): its internal lanes, where each ends along the link (m), and per point every
-    DIVERGING_STEP m along the link the path's arc length nearest to it (m) and its distance
+    LINK_STEP m along the link the path's arc length nearest to it (m) and its distance
     from the path (m)."""
 
     lanes: tuple[str, ...]
@@ -80,7 +80,7 @@ class Crossing(NamedTuple):
     signal: tuple[str, int] | None
     conflicts: tuple[Conflict, ...]
     stops: tuple[float, ...] = ()
-    diverging: tuple[Diverging, ...] = ()
+    shared_start: tuple[SharedStart, ...] = ()
 
 
 def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
@@ -130,11 +130,10 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     splits = [float(s[i]) for i in range(1, j - k) if labels[k + i] != labels[k + i - 1]]
     through = shapely.LineString(np.column_stack((path.path.x[k - 1:j + 1],
                                                   path.path.y[k - 1:j + 1])))
-    diverging = tuple(_diverging(net, c, through, entry) for c in conns
-                      if c.getFromLane() == ego.getFromLane() and c.getViaLaneID()
-                      and c.getViaLaneID() != via)
+    shared = tuple(_shared_start(net, c, through, entry) for c in conns
+                   if c.getFromLane() == ego.getFromLane() and c.getViaLaneID())
     return Crossing(f"{node.getID()}@{entry:.0f}", entry, exit_, _signal(ego),
-                    tuple(conflicts), tuple(splits), diverging)
+                    tuple(conflicts), tuple(splits), shared)
 
 
 def _conflict(net, node, ego, foe, points, s: np.ndarray, ego_width: float) -> Conflict | None:
@@ -165,20 +164,23 @@ def _conflict(net, node, ego, foe, points, s: np.ndarray, ego_width: float) -> C
                     node.forbids(ego, foe))
 
 
-def _diverging(net, conn, through, entry: float) -> Diverging:
-    """A link from the ego's incoming lane that is not the ego's (``through``: the path's
-    line across the junction, starting at arc length ``entry`` [m]).
+def _shared_start(net, conn, through, entry: float) -> SharedStart:
+    """A link from the ego's incoming lane (``through``: the path's line across the
+    junction, starting at arc length ``entry`` [m]).
 
-    SUMO's ``getLeader`` follows the ego's own lanes only: a car that turns off onto such a
-    link drops out of it as soon as its front is on the link, while its rear still stands
-    in the ego's way (barcelona_grid, density 120, seeds 4-6: the ego started behind a car
-    waiting on a permissive left turn's first internal lane and hit it)."""
+    SUMO's ``getLeader`` follows the lanes SUMO has the ego on: a car that turns off onto
+    another link drops out of it as soon as its front is on that link, while its rear may
+    still stand in the ego's way; and where two links start alike, SUMO may have the ego on
+    the other one, whose continuation does not hold the car ahead on the ego's own
+    (barcelona_grid, density 120, seeds 4-6: the ego started behind a car waiting on a
+    permissive left turn's second internal lane and hit it, the car going straight or
+    turning too)."""
     lanes = via_lanes(net, conn)
     line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
     points = shapely.line_interpolate_point(
-        line, np.arange(0.0, line.length + DIVERGING_STEP, DIVERGING_STEP))
+        line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP))
     ends = np.cumsum([lane.getLength() for lane in lanes])
-    return Diverging(tuple(lane.getID() for lane in lanes), tuple(ends.tolist()),
+    return SharedStart(tuple(lane.getID() for lane in lanes), tuple(ends.tolist()),
                      entry + shapely.line_locate_point(through, points),
                      shapely.distance(points, through))
 
@@ -256,22 +258,24 @@ class JunctionObserver:
                         leader_speed, crossing.stops,
                         tuple(not c.foe_yields for c in crossing.conflicts))
 
-    def leader_turning_off(self, crossing: Crossing,
+    def leader_in_junction(self, crossing: Crossing, front: float,
                            ego_width: float) -> tuple[str, float, float] | None:
-        """The nearest car on a link diverging from the ego's incoming lane whose rear is
-        still in the ego's corridor: (ID, its rear's path arc length [m], speed [m/s])."""
+        """The nearest car on a link of the ego's incoming lane (``SharedStart``) whose rear
+        is in the ego's corridor ahead of its front bumper (at path arc length ``front``
+        [m]): (ID, its rear's path arc length [m], speed [m/s]). One whose rear is beside or
+        behind the front bumper is not ahead (it is on a lane beside the ego's)."""
         nearest = None
-        for link in crossing.diverging:
+        for link in crossing.shared_start:
             for lane, end in zip(link.lanes, link.ends, strict=True):
                 for car in self.backend.lane_vehicles(lane):
                     if car.vehicle_id == self.vehicle_id:  # SUMO maps the ego there
                         continue
                     rear = end - car.to_lane_end - car.length  # m along the link
-                    i = min(max(int(rear / DIVERGING_STEP), 0), len(link.path_s) - 1)
+                    i = min(max(int(rear / LINK_STEP), 0), len(link.path_s) - 1)
                     if link.off_path[i] >= 0.5 * (ego_width + car.width) + SIDE_CLEARANCE:
                         continue
                     s = float(link.path_s[i]) + min(rear, 0.0)
-                    if nearest is None or s < nearest[1]:
+                    if s > front and (nearest is None or s < nearest[1]):
                         nearest = (car.vehicle_id, s, car.speed)
         return nearest
 
