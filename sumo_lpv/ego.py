@@ -35,12 +35,6 @@ STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
-# the placement hint on an edge is the path's edge with no lane: SUMO maps the car onto
-# the lane of that edge nearest to it, the one it is on. With the path's planned lane as the
-# hint, SUMO kept the car on the planned lane while the path still ran beside it (after a
-# corner, during a lane change): 41 rows more than OFF_LANE from the reported lane's
-# centre on the default barcelona_grid run; with no lane hint, none. Inside a junction the
-# hint is the path's internal lane (``placement_hint``)
 ANY_LANE = -1
 SWING_OUT_DECEL_SHARE = 0.5  # of max_decel: the braking that keeps a swing-out room
 
@@ -154,15 +148,17 @@ class Ego(ABC):
                             self.planner_config.horizon)
 
     def placement_hint(self) -> tuple[str, int]:
-        """The edge and lane for ``SumoBackend.place``: the path's where the front bumper is
-        (the point SUMO maps), the lane only inside a junction. There SUMO scores lanes by
-        distance and heading, and internal lanes of one incoming lane start alike: without
-        the path's own lane as the hint, SUMO had the ego turning left on the straight
-        lane beside (barcelona_grid, density 120, seed 6, ``:d12_8_1`` for ``:d12_10_0``),
-        following that lane's leaders and seen by that lane's foes. SUMO keeps a lane hint
-        only within half its width of the bumper."""
-        edge, lane = self.path.label(self.s + self.front)
-        return edge, lane if edge.startswith(":") else ANY_LANE
+        """The edge and lane for ``SumoBackend.place``: the path's edge, no lane, so SUMO
+        maps the car onto the lane of that edge nearest to it, the one it is on. With the
+        path's planned lane as the hint, SUMO kept the car on the planned lane while the path
+        still ran beside it (after a corner, during a lane change): 41 rows more than
+        OFF_LANE from the reported lane's centre on the default barcelona_grid run; with no
+        lane hint, none. The path's internal lane as the hint inside junctions (where links
+        of one incoming lane start alike and SUMO may pick the other) put the front bumper
+        2.17 m from the reported lane's centre at the 135 deg corner onto the Diagonal
+        (1.69 m without); a car ahead that SUMO then misses is found by
+        ``JunctionsAhead.with_leader_in_junction``."""
+        return self.path.label(self.s)[0], ANY_LANE
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
                 sur: Surroundings, yield_distance: float = float("inf")) -> StepRecord:
