@@ -181,8 +181,8 @@ def _shared_start(net, conn, through, entry: float) -> SharedStart:
         line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP))
     ends = np.cumsum([lane.getLength() for lane in lanes])
     return SharedStart(tuple(lane.getID() for lane in lanes), tuple(ends.tolist()),
-                     entry + shapely.line_locate_point(through, points),
-                     shapely.distance(points, through))
+                       entry + shapely.line_locate_point(through, points),
+                       shapely.distance(points, through))
 
 
 def via_lanes(net, conn) -> list:
