@@ -17,7 +17,14 @@ import numpy as np
 from sumo_lpv.config import PlannerConfig
 from sumo_lpv.control.base import Controller, body_frame_errors
 from sumo_lpv.inner_loop import InnerLoop
-from sumo_lpv.lane_change import SWING_OUT_ROOM, LanePlan, Own, slow_lane
+from sumo_lpv.lane_change import (
+    FULL_ROOM,
+    SWING_OUT_ROOM,
+    LanePlan,
+    Own,
+    queue_room,
+    slow_lane,
+)
 from sumo_lpv.planning import junction
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
 from sumo_lpv.planning.progress import waiting_for
@@ -247,7 +254,7 @@ class EgoDriver(Ego):
             sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
         light = self._signal()
         traffic = self._traffic(sur, light)
-        if self.lanes is not None and self.lanes.chooser.wants:
+        if self.lanes is not None and self.lanes.keeps_room(sur.edge, sur.lane_index):
             traffic = traffic._replace(leader_gap=sur.leader_gap - self._swing_out_room(sur))
         planner.update(self.s, plant.x[3], traffic)
         steps = len(inner.log)
@@ -306,8 +313,11 @@ class EgoDriver(Ego):
         own = Own(self.speed, limit, sur.leader_gap, sur.leader_speed,
                   min(light.distance if light else math.inf, yield_distance),
                   self.planner_config.min_gap)
-        lanes = self.backend.neighbour_lanes(self.vehicle_id) if slow_lane(own) else []
-        path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index)
+        full = self._full_lanes(sur.edge, sur.lane_index)
+        lanes = self.backend.neighbour_lanes(self.vehicle_id) \
+            if slow_lane(own) or sur.lane_index in full else []
+        path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index,
+                                 full)
         if path is not None:
             self.path = path
             self.planner.follow(path)
@@ -315,6 +325,21 @@ class EgoDriver(Ego):
             self.controller.follow(path.path)
             if self.junctions is not None:
                 self.junctions.follow()
+
+    def _full_lanes(self, edge: str, lane: int) -> frozenset[int]:
+        """The lanes of ``edge`` (the ego on ``lane``) whose continuation on the next route
+        edge is full with a standing queue (``lane_change.queue_room``)."""
+        assert self.lanes is not None
+        lanes = self.lanes.continuations(edge)
+        on_lanes = {index: self.backend.lane_vehicles(ids[0]) for index, ids in lanes.items()}
+        to_end = next((v.to_lane_end for v in on_lanes.get(lane, [])
+                       if v.vehicle_id == self.vehicle_id), None)
+        if to_end is None:
+            return frozenset()
+        return frozenset(
+            index for index, (_, next_lane, length) in lanes.items()
+            if queue_room(on_lanes[index], to_end, self.backend.lane_vehicles(next_lane),
+                          length, self.planner_config.min_gap) < FULL_ROOM)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:

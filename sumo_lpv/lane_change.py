@@ -8,9 +8,18 @@ finish the change before the slow leader and before the edge ends. Strategic: on
 lane that leads along the route (a connection to the next edge) and leaves the rest of
 the route no more lane changes than the lane it has (``network.through_lanes``), so the
 lanes its next turns need are still reached; the plan of the rest of the route is then
-chosen again from the new lane. Hysteresis: the gain must last ``DWELL`` s, and after a
-change none follows for ``COOLDOWN`` s, so the ego does not weave. While it waits for a
-gap it keeps ``SWING_OUT_ROOM`` more to its slow leader, to pull out from a standstill.
+chosen again from the new lane. A lane that needs DETOUR more changes (a change back
+later) is taken only past a standing leader whose lane does not move while that one is
+faster for DETOUR_DWELL s (a queue that never moves, e.g. behind a gridlocked turn).
+A lane beside is also taken, after DWELL s and even needing DETOUR more changes, when
+the ego's own lane leads into a lane of the next edge that is full to its start with a
+standing queue (less than FULL_ROOM left once the cars ahead on the way have joined it,
+``queue_room``) and that one does not: once in such a queue, the ego would stand too
+close to its leader to swing out. Hysteresis: the gain must last ``DWELL`` s, and after
+a change none follows for ``COOLDOWN`` s, so the ego does not weave. Once a faster lane
+was seen, the ego keeps ``SWING_OUT_ROOM`` more to its slow leader for as long as its
+lane stays slow on that edge (also while the lane beside stands, e.g. at a red), to pull
+out from a standstill.
 
 The path is rebuilt from where the reference car is (``changed_path``): the same arc
 lengths, points and stop lines up to there, then a cosine blend from the old path into
@@ -25,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.sumo.backend import FOLLOWER_WINDOW, NeighbourLane
+from sumo_lpv.sumo.backend import FOLLOWER_WINDOW, LaneVehicle, NeighbourLane
 from sumo_lpv.sumo.network import Centerline
 
 CHANGE_TIME = 3.5  # s of driving that a lane change takes ...
@@ -36,6 +45,9 @@ LOOK_MIN = 40.0  # m
 SPEED_GAIN = 3.0  # m/s: ... when the lane beside is expected this much faster
 SLOW_SHARE = 0.6  # of the lane's speed limit: a leader slower than this is slow
 DWELL = 1.0  # s the gain must last before the change
+DETOUR = 1.0  # lane changes more than the own lane needs: allowed past a standing leader ...
+STANDING_SPEED = 0.5  # m/s: ... this slow ...
+DETOUR_DWELL = 5.0  # s: ... when the lane beside was faster this long
 COOLDOWN = 10.0  # s after a change before the next
 LEADER_TIME = 1.0  # s of the ego's speed as gap to the target lane's leader (plus min gap)
 FOLLOWER_TIME = FOLLOWER_WINDOW + 0.5  # s: farther than the planner's own follower check
@@ -45,8 +57,13 @@ EDGE_MARGIN = 10.0  # m of the edge left after the change
 # while a faster lane is wanted, the ego keeps this much more room to a slow leader, so
 # that it can still swing out from a standstill (a change of MIN_CHANGE_LENGTH)
 SWING_OUT_ROOM = CLEAR_SHARE * MIN_CHANGE_LENGTH + 1.0  # m
+ROOM_DECEL = 2.0  # m/s^2: the room is kept only where braking this hard leaves it ...
+ROOM_SLACK = 1.0  # m: ... (once kept, while no more than this is missing)
 SAME_PLAN = 0.5  # lane changes: a lane needing fewer more than this is as good
 BLEND_SPACING = 0.5  # m between the points of the blend
+# m at the start of a lane's continuation behind a standing queue, below which it is full:
+# the ego (3 m), its standing gap (2.5 m) and SWING_OUT_ROOM (12.25 m), 2 m to spare
+FULL_ROOM = 20.0
 
 
 def change_length(speed: float) -> float:
@@ -92,57 +109,90 @@ def gaps_allow(own: Own, lane: NeighbourLane, length: float) -> bool:
     return leader_ok and follower_ok and room and own.edge_left >= length + EDGE_MARGIN
 
 
+def queue_room(on_lane: list[LaneVehicle], to_end: float, following: list[LaneVehicle],
+               length: float, min_gap: float) -> float:
+    """Room [m] left at the start of the lane ``following`` (``length`` m long) behind its
+    standing last vehicle once the vehicles ``on_lane`` nearer than ``to_end`` m to the
+    lane's end (ahead of the ego) have joined it, each with ``min_gap``; inf when the last
+    vehicle there moves or there is none."""
+    if not following:
+        return math.inf
+    tail = max(following, key=lambda v: v.to_lane_end)
+    if tail.speed >= STANDING_SPEED:
+        return math.inf
+    ahead = sum(v.length + min_gap for v in on_lane if v.to_lane_end < to_end)
+    return length - tail.to_lane_end - tail.length - ahead
+
+
 class LaneChooser:
     """Decides, step by step, when the ego changes lane for speed (see module doc)."""
 
     def __init__(self) -> None:
         self.changes = 0  # lane changes made
         self._gain_since: float | None = None  # s, since when a faster lane is there
+        self._detour = False  # that lane needs more changes than the own one
         self._last_change = -math.inf  # s
-
-    @property
-    def wants(self) -> bool:
-        """A faster lane is there: the ego waits for the gap (or the dwell) to change."""
-        return self._gain_since is not None
+        self.wants = False  # a faster lane was seen and the lane is still slow: the ego
+        # keeps SWING_OUT_ROOM to its leader while it waits for the gap (or the dwell)
 
     def choose(self, now: float, own: Own, lanes: list[NeighbourLane],
-               through: dict[int, float], current: int) -> int | None:
+               through: dict[int, float], current: int,
+               full: frozenset[int] = frozenset()) -> int | None:
         """The lane to change to now [SUMO lane index], or None.
 
         ``lanes``: the lanes beside; ``through``: lanes leading along the route with the
-        lane changes each leaves (``network.through_lanes``); ``current``: the ego's lane.
+        lane changes each leaves (``network.through_lanes``); ``current``: the ego's lane;
+        ``full``: the lanes whose continuation is full (``queue_room`` below FULL_ROOM).
         """
-        target = self._faster_lane(own, lanes, through, current) \
+        found = self._faster_lane(own, lanes, through, current, full) \
             if now - self._last_change >= COOLDOWN else None
-        if target is None:
+        self.wants = (slow_lane(own) and current in through and (self.wants or found is not None)
+                      and _room_left(own) >= (-ROOM_SLACK if self.wants else 0.0))
+        if found is None:
             self._gain_since = None
             return None
-        if self._gain_since is None:
-            self._gain_since = now
-        if now - self._gain_since < DWELL - 1e-9:
+        target, detour = found
+        if self._gain_since is None or detour != self._detour:
+            self._gain_since, self._detour = now, detour
+        dwell = DETOUR_DWELL if detour and current not in full else DWELL
+        if now - self._gain_since < dwell - 1e-9:
             return None
         if not gaps_allow(own, target, change_length(own.speed)):
             return None
         self.changes += 1
-        self._last_change, self._gain_since = now, None
+        self._last_change, self._gain_since, self.wants = now, None, False
         return target.lane_index
 
     def _faster_lane(self, own: Own, lanes: list[NeighbourLane], through: dict[int, float],
-                     current: int) -> NeighbourLane | None:
-        """The lane beside that is faster by SPEED_GAIN and as good for the route."""
-        if not slow_lane(own) or current not in through:
+                     current: int, full: frozenset[int]) -> tuple[NeighbourLane, bool] | None:
+        """The lane beside that is faster by SPEED_GAIN (or not full where the own lane is)
+        and as good for the route (or, past a standing leader or before a full lane,
+        needing up to DETOUR more changes), and whether it needs more changes; lanes as
+        good for the route first."""
+        blocked = current in full
+        if not (slow_lane(own) or blocked) or current not in through:
             return None
         look = max(LOOK_MIN, LOOK_TIME * own.speed)
         mine = expected_speed(own.leader_gap, own.leader_speed, own.speed_limit, look)
-        best, best_speed = None, mine + SPEED_GAIN
+        extra = DETOUR if blocked or own.leader_speed < STANDING_SPEED else 0.0
+        best: tuple[float, float, NeighbourLane] | None = None  # (more changes, -speed, lane)
         for lane in lanes:
-            if lane.lane_index not in through or \
-                    through[lane.lane_index] > through[current] + SAME_PLAN:
-                continue
+            more = through.get(lane.lane_index, math.inf) - through[current]
             speed = expected_speed(lane.leader_gap, lane.leader_speed, own.speed_limit, look)
-            if speed >= best_speed:
-                best, best_speed = lane, speed
-        return best
+            gains = lane.lane_index not in full if blocked else speed >= mine + SPEED_GAIN
+            if more > extra + SAME_PLAN or not gains:
+                continue
+            key = (float(more > SAME_PLAN), -speed, lane)
+            if best is None or key[:2] < best[:2]:
+                best = key
+        return None if best is None else (best[2], best[0] > 0.0)
+
+
+def _room_left(own: Own) -> float:
+    """Metres to spare [m] when the ego brakes at ROOM_DECEL to stop SWING_OUT_ROOM (plus
+    its standing gap) behind its leader (negative: that room cannot be kept)."""
+    return (own.leader_gap - own.min_gap - SWING_OUT_ROOM
+            - own.speed * own.speed / (2.0 * ROOM_DECEL))
 
 
 def changed_path(path: ReferencePath, s_join: float, length: float, target: Centerline,
@@ -186,13 +236,17 @@ class LanePlan:
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
         self._k = 0  # index in ``route`` of the edge the ego was last on
+        self._on: tuple[str, int] = ("", -1)  # (edge, lane) of the last decision
         self._through: dict[int, dict[int, float]] = {}
+        self._next: dict[int, dict[int, tuple[str, str, float]]] = {}
         self._edge_end: dict[tuple[int, str], float] = {}  # (id of path, edge): end s [m]
 
     def change(self, now: float, path: ReferencePath, s: float, own: Own,
-               lanes: list[NeighbourLane], edge: str, lane: int) -> ReferencePath | None:
+               lanes: list[NeighbourLane], edge: str, lane: int,
+               full: frozenset[int] = frozenset()) -> ReferencePath | None:
         """The path into the lane beside when the ego (at arc length ``s`` [m] of ``path``,
-        on ``lane`` of ``edge``) changes lane now, else None."""
+        on ``lane`` of ``edge``; ``full``: lanes whose continuation is full) changes lane
+        now, else None."""
         k = self._index(edge)
         if k is None:
             return None
@@ -201,7 +255,9 @@ class LanePlan:
 
             self._through[k] = through_lanes(self.net, self.route[k:], self.vclass)
         own = own._replace(edge_left=self._end_of(path, s, edge) - s)
-        target = self.chooser.choose(now, own, lanes, self._through[k], lane)
+        if (edge, lane) != self._on:
+            self._on, self.chooser.wants = (edge, lane), False
+        target = self.chooser.choose(now, own, lanes, self._through[k], lane, full)
         if target is None:
             return None
         from sumo_lpv.sumo.network import route_centerline
@@ -209,6 +265,24 @@ class LanePlan:
         centre = route_centerline(self.net, self.route[k:], self.vclass, first_lane=target)
         return changed_path(path, s, change_length(own.speed), centre, self.smoothing,
                             self.max_curvature)
+
+    def continuations(self, edge: str) -> dict[int, tuple[str, str, float]]:
+        """Per lane index of ``edge`` (on the route): its ID, the lane of the next route
+        edge it leads to and that one's length [m] (``network.continuations``; none on
+        the last edge)."""
+        k = self._index(edge)
+        if k is None or k + 1 >= len(self.route):
+            return {}
+        if k not in self._next:
+            from sumo_lpv.sumo.network import continuations
+
+            self._next[k] = continuations(self.net, self.route[k], self.route[k + 1],
+                                          self.vclass)
+        return self._next[k]
+
+    def keeps_room(self, edge: str, lane: int) -> bool:
+        """The ego (on ``lane`` of ``edge``) keeps SWING_OUT_ROOM to its leader now."""
+        return self.chooser.wants and (edge, lane) == self._on
 
     def _index(self, edge: str) -> int | None:
         """Index of ``edge`` in the route, at or after the last one (None: not on it)."""

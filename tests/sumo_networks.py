@@ -132,6 +132,19 @@ def acute_corner(folder: Path) -> Path:
     return _netconvert(folder, "acute_corner", nodes, edges, "--no-turnarounds", "true")
 
 
+def left_turn_lane(folder: Path) -> Path:
+    """Two-lane roads A->B->C (250 m, 150 m); at C a one-lane road left to D (150 m, the
+    turn only from lane 1 of BC) and one straight on to E (200 m)."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 250, 0), ("C", 400, 0), ("D", 400, 150),
+                       ("E", 600, 0)))
+    edges = ('<edge id="AB" from="A" to="B" numLanes="2" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="2" speed="13.89"/>\n'
+             '<edge id="CD" from="C" to="D" numLanes="1" speed="13.89"/>\n'
+             '<edge id="CE" from="C" to="E" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "left_turn_lane", nodes, edges, "--no-turnarounds", "true")
+
+
 def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
     """A->B->C->D on one lane; signals at B (always green) and, ``gap`` m later, at C (red
     for ``red_s`` s first, then green)."""

@@ -1,5 +1,6 @@
 """Tactical lane changes: the decision and its hysteresis, the rebuilt path (no SUMO), and
-on a small two-lane road a lane blocked by a stopped car (libsumo)."""
+on small two-lane roads a lane blocked by a stopped car or by a queue that never moves
+(libsumo)."""
 
 from __future__ import annotations
 
@@ -12,14 +13,18 @@ import pytest
 from sumo_lpv.config import load_scenario
 from sumo_lpv.lane_change import (
     COOLDOWN,
+    DETOUR_DWELL,
     DWELL,
+    FULL_ROOM,
+    SWING_OUT_ROOM,
     LaneChooser,
     Own,
     changed_path,
+    queue_room,
 )
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
-from sumo_lpv.sumo.backend import NeighbourLane
+from sumo_lpv.sumo.backend import LaneVehicle, NeighbourLane
 from sumo_lpv.sumo.network import Centerline
 
 LANE_WIDTH = 3.2  # m
@@ -68,7 +73,7 @@ def test_the_rebuilt_path_keeps_what_is_behind_and_has_no_lateral_jump():
     assert new.project(150.0, LANE_WIDTH, 140.0) == pytest.approx(150.0, abs=0.5)
 
 
-def _own(speed: float = 8.0, leader_gap: float = 30.0, leader_speed: float = 0.0) -> Own:
+def _own(speed: float = 8.0, leader_gap: float = 35.0, leader_speed: float = 0.0) -> Own:
     return Own(speed, 13.89, leader_gap, leader_speed, math.inf, 2.5, edge_left=200.0)
 
 
@@ -108,10 +113,77 @@ def test_a_fast_follower_close_behind_on_the_target_lane_is_waited_for():
 
 
 @pytest.mark.parametrize("through", [{0: 0.0}, {0: 0.0, 1: 1.0}])
-def test_never_to_a_lane_off_the_route_or_one_that_needs_more_changes(through):
+def test_never_to_a_lane_off_the_route_nor_one_needing_more_changes_past_a_moving_leader(
+        through):
     chooser = LaneChooser()
-    assert all(chooser.choose(t, _own(), [_free_left()], through, 0) is None
-               for t in np.arange(0.0, 5.0, 0.1))
+    assert all(chooser.choose(t, _own(leader_speed=2.0), [_free_left()], through, 0) is None
+               for t in np.arange(0.0, 2 * DETOUR_DWELL, 0.1))
+
+
+def test_past_a_standing_leader_a_lane_needing_a_change_back_after_the_long_dwell_only():
+    chooser = LaneChooser()
+    times = np.arange(0.0, DETOUR_DWELL + 0.55, 0.1)
+    steps = [chooser.choose(t, _own(), [_free_left()], {0: 0.0, 1: 1.0}, 0) for t in times]
+    changed = [t for t, lane in zip(times, steps, strict=True) if lane is not None]
+    assert len(changed) == 1 and DETOUR_DWELL - 1e-6 <= changed[0] <= DETOUR_DWELL + 0.15
+    # never one needing two more changes
+    chooser = LaneChooser()
+    assert all(chooser.choose(t, _own(), [_free_left()], {0: 0.0, 1: 2.0}, 0) is None
+               for t in times)
+
+
+def test_the_room_to_swing_out_is_kept_while_the_lane_beside_stands_and_only_if_reachable():
+    chooser = LaneChooser()
+    chooser.choose(0.0, _own(), [_free_left(30.0, 13.0)], THROUGH, 0)  # gap too short
+    assert chooser.wants
+    standing = NeighbourLane(1, 1, 8.0, 0.0, math.inf, 0.0)  # the lane beside stands too
+    assert chooser.choose(0.1, _own(), [standing], THROUGH, 0) is None and chooser.wants
+    assert chooser.choose(0.2, _own(leader_speed=12.0), [], THROUGH, 0) is None
+    assert not chooser.wants  # the lane moves again: the room is given up
+    # too close to stop SWING_OUT_ROOM behind the leader without braking hard: not kept
+    late = LaneChooser()
+    late.choose(0.0, _own(speed=10.0, leader_gap=SWING_OUT_ROOM + 20.0), [_free_left()],
+                THROUGH, 0)
+    assert not late.wants
+
+
+def test_where_the_room_is_kept_the_ego_can_pull_out_from_a_standstill():
+    chooser = LaneChooser()
+    kept = _own(speed=0.0, leader_gap=2.5 + SWING_OUT_ROOM)  # stopped with the room kept
+    assert [chooser.choose(t, kept, [_free_left()], THROUGH, 0)
+            for t in np.arange(0.0, DWELL + 0.05, 0.1)][-1] == 1
+    closer = LaneChooser()  # without the room it could not
+    assert all(closer.choose(t, _own(speed=0.0, leader_gap=2.5 + 0.5 * SWING_OUT_ROOM),
+                             [_free_left()], THROUGH, 0) is None
+               for t in np.arange(0.0, DWELL + 0.05, 0.1))
+
+
+def _car(to_end: float, speed: float = 0.0) -> LaneVehicle:
+    return LaneVehicle("c", to_end, speed, 0.0, 5.0, ())
+
+
+def test_the_room_behind_a_standing_queue_counts_the_cars_on_the_way_there():
+    queue = [_car(0.0), _car(7.5), _car(80.0)]  # the last one's rear 15 m from the start
+    assert queue_room([], 50.0, queue, 100.0, 2.5) == pytest.approx(15.0)
+    ahead = [_car(10.0, 3.0), _car(60.0, 3.0)]  # one ahead of the ego (50 m to the end)
+    assert queue_room(ahead, 50.0, queue, 100.0, 2.5) == pytest.approx(7.5)
+    assert queue_room([], 50.0, [_car(0.0), _car(80.0, 1.0)], 100.0, 2.5) == math.inf
+    assert queue_room([], 50.0, [], 100.0, 2.5) == math.inf
+
+
+def test_before_a_full_continuation_a_lane_needing_a_change_back_after_the_short_dwell():
+    free_road = Own(8.0, 13.89, math.inf, 0.0, math.inf, 2.5, edge_left=200.0)  # not slow
+    through = {0: 0.0, 1: 1.0}
+    chooser = LaneChooser()
+    times = np.arange(0.0, DWELL + 0.55, 0.1)
+    steps = [chooser.choose(t, free_road, [_free_left()], through, 0, frozenset({0}))
+             for t in times]
+    changed = [t for t, lane in zip(times, steps, strict=True) if lane is not None]
+    assert len(changed) == 1 and DWELL - 1e-6 <= changed[0] <= DWELL + 0.15
+    both = LaneChooser()  # the lane beside leads into a full lane as well: no change
+    assert all(both.choose(t, free_road, [_free_left()], through, 0, frozenset({0, 1}))
+               is None for t in times)
+    assert FULL_ROOM > 2.5 + SWING_OUT_ROOM + 3.0  # the ego, its gap and its room fit
 
 
 def test_no_change_for_a_leader_moving_near_the_limit_or_too_close_to_swing_out():
@@ -157,3 +229,60 @@ def test_with_fast_followers_on_the_free_lane_the_ego_waits_for_the_gap(nets, tm
     for car in ("fast6", "fast8", "fast10"):  # none of them had to slow down for the ego
         assert float(trips[car].get("timeLoss")) < 0.5, car
     assert summary["ssm_serious_conflicts"] == 0
+
+
+@pytest.fixture(scope="module")
+def left_turn(tmp_path_factory):
+    import sumo_networks
+
+    return sumo_networks.left_turn_lane(tmp_path_factory.mktemp("left_turn_lane"))
+
+
+# a queue on AB_1 that never moves (as behind a gridlocked left turn), 3 cars up to 235 m
+QUEUE = "".join(f'<vehicle id="q{i}" route="ab" depart="0" departPos="{p}" departLane="1">'
+                f'<stop lane="AB_1" endPos="{p}" duration="10000"/></vehicle>\n'
+                for i, p in enumerate((235, 227, 219)))
+# cars flowing past on lane 0, straight on at C, keeping their lane, one every 8 s
+FLOW = ('<vType id="flow" maxSpeed="8" lcStrategic="0" lcSpeedGain="0" lcKeepRight="0" '
+        'lcCooperative="0"/>\n' + "".join(
+            f'<vehicle id="f{t}" type="flow" route="ae" depart="{t}" departLane="0" '
+            f'departSpeed="max"/>\n' for t in range(0, 120, 8)))
+
+
+def test_past_a_queue_that_never_moves_the_ego_changes_into_the_flow_and_back(left_turn,
+                                                                              tmp_path):
+    """The ego's plan is lane 1 all along (the left turn at C needs it); lane 1 of AB holds
+    a standing queue, lane 0 flows: the ego keeps room behind the queue, pulls out into a
+    gap of the flow, passes, changes back on BC and turns left."""
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text('<routes>\n<route id="ab" edges="AB BC CE"/>\n'
+                      f'<route id="ae" edges="AB BC CE"/>\n{QUEUE}{FLOW}</routes>\n')
+    scenario = load_scenario(left_turn, {
+        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 40.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"], "depart": 10.0}})
+    summary = execute(scenario, tmp_path / "run").summary
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["speed_lane_changes"] == 1 and summary["lane_changes"] == 2  # out, back
+    assert summary["ssm_serious_conflicts"] == 0 and summary["rmse_lat_m"] < 0.05
+
+
+# a queue that never moves on BC_1 from 5 m after its start
+FULL = "".join(f'<vehicle id="q{i}" route="bc" depart="0" departPos="{p}" departLane="1">'
+               f'<stop lane="BC_1" endPos="{p}" duration="10000"/></vehicle>\n'
+               for i, p in enumerate((10.0, 17.5, 25.0, 32.5, 40.0)))
+
+
+def test_a_lane_leading_into_a_full_standing_queue_is_left_before_the_junction(nets,
+                                                                               tmp_path):
+    """The ego's plan is lane 1 of AB and BC; BC_1 is full of standing cars from its start:
+    the ego changes to lane 0 on AB, before it could be caught behind the queue with no
+    room to pull out, and completes on BC_0."""
+    routes = tmp_path / "full.rou.xml"
+    routes.write_text(f'<routes>\n<route id="bc" edges="BC"/>\n{FULL}</routes>\n')
+    scenario = load_scenario(nets["straight"], {
+        "output": {"plots": False}, "density": 0.0, "duration": 100.0, "stuck_after": 30.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC"]}})
+    summary = execute(scenario, tmp_path / "run").summary
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["speed_lane_changes"] == 1 and summary["lane_changes"] == 1
+    assert summary["rmse_lat_m"] < 0.05

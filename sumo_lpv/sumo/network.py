@@ -248,6 +248,20 @@ def through_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> dict[i
             if plan(i, i) < float("inf") and plan(i, i) <= min(plan(i, e) for e in dp.usable[0])}
 
 
+def continuations(net, a: str, b: str,
+                  vclass: str = DEFAULT_VCLASS) -> dict[int, tuple[str, str, float]]:
+    """Per lane index of edge ``a`` with a connection to edge ``b``: that lane's ID, the
+    ID of the lane of ``b`` it leads to (the nearest by index if several) and that lane's
+    length [m]."""
+    found: dict[int, tuple[str, str, float]] = {}
+    for c in sorted(_connections(net, a, b, vclass),
+                    key=lambda c: abs(c.getFromLane().getIndex() - c.getToLane().getIndex())):
+        lane = c.getToLane()
+        found.setdefault(c.getFromLane().getIndex(),
+                         (c.getFromLane().getID(), lane.getID(), float(lane.getLength())))
+    return found
+
+
 def _lane_links(net, a: str, b: str, lanes_a: list[int], lanes_b: list[int],
                 vclass: str) -> list[tuple[int, int]]:
     """(lane of ``a``, lane of ``b``) pairs the ego may drive from ``a`` into ``b``: the
