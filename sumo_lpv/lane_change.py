@@ -53,7 +53,8 @@ LEADER_TIME = 1.0  # s of the ego's speed as gap to the target lane's leader (pl
 FOLLOWER_TIME = FOLLOWER_WINDOW + 0.5  # s: farther than the planner's own follower check
 FOLLOWER_DECEL = 1.5  # m/s^2 the target lane's follower may need to slow down with
 CLEAR_SHARE = 0.75  # of the change length driven before the car is out of its lane
-EDGE_MARGIN = 10.0  # m of the edge left after the change
+EDGE_MARGIN = 5.0  # m of the edge left after the change (10 m kept the ego second behind
+# the head of a standing lane from changing: 21 m of edge left, the change needs 15 m)
 # while a faster lane is wanted, the ego keeps this much more room to a slow leader, so
 # that it can still swing out from a standstill (a change of MIN_CHANGE_LENGTH)
 SWING_OUT_ROOM = CLEAR_SHARE * MIN_CHANGE_LENGTH + 1.0  # m

@@ -159,7 +159,7 @@ def test_where_the_room_is_kept_the_ego_can_pull_out_from_a_standstill():
 
 
 def _car(to_end: float, speed: float = 0.0) -> LaneVehicle:
-    return LaneVehicle("c", to_end, speed, 0.0, 5.0, ())
+    return LaneVehicle("c", to_end, speed, 0.0, 5.0, 1.8, ())
 
 
 def test_the_room_behind_a_standing_queue_counts_the_cars_on_the_way_there():
