@@ -67,7 +67,7 @@ def reference_path(net, route: list[str], params: VehicleParams, planner: Planne
     smoothing, limit = path_shaping(params, planner)
     path = ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
                          centre.signals, centre.lights, smoothing=smoothing,
-                         max_curvature=limit)
+                         max_curvature=limit, room=centre.room)
     s, curvature = path.sharpest()
     if curvature > SHARP_TOLERANCE * limit:
         before, after = _edges_around(path, s)

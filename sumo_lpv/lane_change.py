@@ -219,10 +219,14 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
     edges = [target.edges[i] for i in index]
     signals = tuple(-1 if e == edges[0] else target.signals[i]
                     for e, i in zip(edges, index, strict=True))
+    room = None  # the target's, less how far the blend still is from it (either side)
+    if target.room is not None:
+        aside = np.concatenate(((1 - w[:, 0]) * np.hypot(*(old - new).T), np.zeros(len(u) - rest)))
+        room = np.clip(target.room[index] - aside[:, None], 0.0, None)
     tail = ReferencePath(np.vstack(((1 - w) * old + w * new, pts[rest:])),
                          target.speed_limits[index], tuple(edges),
                          tuple(target.lanes[i] for i in index), signals, target.lights,
-                         smoothing=smoothing, max_curvature=max_curvature)
+                         smoothing=smoothing, max_curvature=max_curvature, room=room)
     return path.joined(s_join, tail)
 
 

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from sumo_lpv.config import load_scenario
 from sumo_lpv.run import execute
@@ -95,8 +96,9 @@ def test_a_dead_end_turnaround_is_driven_when_wide_and_refused_when_narrow(nets,
     assert not (tmp_path / "n" / "summary.json").exists()  # refused before it started
 
 
-def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_path):
-    summary, _ = run(nets["corner"], tmp_path / "run", density=0.0, duration=120.0,
+@pytest.mark.parametrize("name", ["corner", "acute"])  # 90 deg, 135 deg
+def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_path, name):
+    summary, _ = run(nets[name], tmp_path / "run", density=0.0, duration=120.0,
                      ego={"route": ["AB", "BC"]})
     assert summary["route_completed"]
     assert summary["no_lane_steps"] == 0 and summary["off_route_steps"] == 0

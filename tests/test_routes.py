@@ -34,7 +34,7 @@ STEER_CURVATURE = math.tan(VehicleParams().max_steer) / VehicleParams().wheelbas
 def smoothed(net, route) -> ReferencePath:
     c = route_centerline(net, route)
     return ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals, c.lights,
-                         smoothing=2.0, max_curvature=0.7 * STEER_CURVATURE)
+                         smoothing=2.0, max_curvature=0.7 * STEER_CURVATURE, room=c.room)
 
 
 def test_routes_and_lanes_avoid_a_bus_only_edge_and_a_bus_lane(nets):

@@ -16,6 +16,7 @@ import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
 from sumo_lpv.planning.path import ArcPath
+from sumo_lpv.vehicle.params import BodyGeometry
 
 # where the line is sharper than the steering allows, it is smoothed more, in small steps
 # (the window grows by SHARP_GROWTH a pass) so that it ends close to the limit rather than
@@ -35,7 +36,18 @@ CORNER_SHARE = 0.9
 CORNER_WINDOW = 25.0  # m
 CORNER_ITERATIONS = 3
 CORNER_ACCURACY = 1.05
-CORNER_MAX_OFFSET = 2.0  # m: farther from its lane than this, the car would leave the road
+# the corner's offset keeps the CoG within the road of the ego's own direction (``room``,
+# from the SUMO boundary: its edge's lanes, the turn's lanes and the junction, never the
+# oncoming lane) by a margin, and within CORNER_MAX_OFFSET of the lane's centre where the
+# road is wider (the bumper within 2 m of the lane SUMO reports). The margin is the first
+# of ROAD_MARGINS that makes the corner drivable: half the car's width (all of the car on
+# that road), else 0.4 m: a tight corner on a road with one lane each way (a 119 deg turn
+# of about 3 m radius in netgenerate's spider networks needs it), where the body crosses
+# the centre line by up to 0.4 m, leaving 0.4 m to an oncoming car as wide centred in its
+# 3.2 m lane, and the front bumper, where SUMO places the car, stays 0.4 m inside its own
+# lane (with the margin of half the width such a corner is not drivable at all)
+CORNER_MAX_OFFSET = 2.0  # m
+ROAD_MARGINS = (BodyGeometry().width / 2, 0.4)  # m
 CORNER_SMOOTHNESS = 400.0  # m^3 per (1/m^2)^2 m: weight of the curvature rate against offset
 
 
@@ -58,9 +70,12 @@ class ReferencePath:
     def __init__(self, points: np.ndarray, speed_limits: np.ndarray, edges: tuple[str, ...],
                  lanes: tuple[int, ...], signals: tuple[int, ...] | None = None,
                  lights: tuple[tuple[str, int], ...] = (), smoothing: float = 2.0,
-                 max_curvature: float = float("inf"), spacing: float = 0.25) -> None:
+                 max_curvature: float = float("inf"), spacing: float = 0.25,
+                 room: np.ndarray | None = None) -> None:
         """``signals`` (per point) index ``lights`` (signal ID, link index) from each stop
-        line on, -1 elsewhere."""
+        line on, -1 elsewhere. ``room`` (per point, left and right, m): how far the road of
+        the ego's direction reaches beside the point, the width a sharp corner is rounded
+        in (``_least_offset``); None: no room, corners are only smoothed."""
         pts = np.asarray(points, dtype=float)
         seg_all = np.hypot(*np.diff(pts, axis=0).T)
         s_all = np.concatenate(([0.0], np.cumsum(seg_all)))  # of every point given
@@ -74,8 +89,11 @@ class ReferencePath:
         y = np.interp(s, s_raw, pts[:, 1])
         xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         cut = np.hypot(xs - x, ys - y)
-        if cut.max() > CORNER_CUT:  # round those corners by the width of the road
-            x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature)
+        if cut.max() > CORNER_CUT and room is not None:  # round them within the road
+            width = np.asarray(room, dtype=float)[keep]
+            road = np.column_stack([np.interp(s, s_raw, side) for side in width.T])
+            x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature,
+                                  road)
             xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)
         # a stop line is the last point before a run of points carrying a signal
@@ -163,13 +181,14 @@ def _fit(x: np.ndarray, y: np.ndarray, s: np.ndarray, smoothing: float,
 
 
 def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
-                   max_curvature: float) -> tuple[np.ndarray, np.ndarray]:
+                   max_curvature: float, road: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The line (x, y) at arc lengths ``s`` moved sideways near the places ``cut`` (where
     smoothing alone would cut the corner by more than CORNER_CUT m), as little as it can
-    be (``_least_offset``) for a curvature within ``max_curvature`` [1/m]: the way a driver
-    uses the width of the road, outside before a corner and inside at its apex. Places it
-    cannot round are left as they are (the smoothing after it, or the drivability check,
-    deals with them)."""
+    be (``_least_offset``) for a curvature within ``max_curvature`` [1/m], within the
+    ``road`` (per point, m to its edge on the left and on the right) less the first of
+    ROAD_MARGINS that allows it: the way a driver uses the width of the road, outside
+    before a corner and inside at its apex. Places it cannot round are left as they are
+    (the smoothing after it, or the drivability check, deals with them)."""
     from scipy.ndimage import binary_dilation, label
 
     x, y = x.copy(), y.copy()
@@ -181,24 +200,32 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
         lo, hi = idx[0], idx[-1] + 1
         if hi - lo < 8:
             continue
-        rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature)
-        if rounded is not None:
-            x[lo:hi], y[lo:hi] = rounded
+        for margin in ROAD_MARGINS:
+            bounds = np.clip(road[lo:hi] - margin, 0.0, CORNER_MAX_OFFSET)
+            rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, bounds)
+            if rounded is not None:
+                x[lo:hi], y[lo:hi] = rounded
+                break
     return x, y
 
 
-def _least_offset(x: np.ndarray, y: np.ndarray,
-                  max_curvature: float) -> tuple[np.ndarray, np.ndarray] | None:
+def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
+                  bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """(x, y) (evenly spaced) moved along its normals n by offsets d [m], zero with zero
     slope at both ends, minimising max |d| such that the curvature stays within
     ``max_curvature``: the bend n . p'' of the moved points against max_curvature h'^2,
     h' = h (1 - kappa0 d) the spacing the offset makes, both to first order in d (a
     quadratic program, Clarabel); relinearised on the result until the measured curvature
-    agrees. None when infeasible (a turn that needs more than CORNER_MAX_OFFSET m)."""
+    agrees. The moved line stays within ``bounds`` (per point, m to the left and to the
+    right of the line given). None when infeasible (a turn the road is too narrow for)."""
     import cvxpy as cp
 
+    n = len(x)
+    origin = np.column_stack((x, y))
+    tx, ty = np.gradient(x), np.gradient(y)
+    normal0 = np.column_stack((-ty, tx)) / np.hypot(tx, ty)[:, None]
     for _ in range(CORNER_ITERATIONS):
-        n = len(x)
+        nearest, moved = _offset_from(origin, normal0, np.column_stack((x, y)))
         tx, ty = np.gradient(x), np.gradient(y)
         norm = np.hypot(tx, ty)
         nx, ny = -ty / norm, tx / norm
@@ -208,13 +235,13 @@ def _least_offset(x: np.ndarray, y: np.ndarray,
         bend = (cp.multiply(nx[1:-1], px[2:] - 2 * px[1:-1] + px[:-2])
                 + cp.multiply(ny[1:-1], py[2:] - 2 * py[1:-1] + py[:-2]))
         kappa0 = (nx[1:-1] * np.diff(x, 2) + ny[1:-1] * np.diff(y, 2)) / (h * h)
-        room = max_curvature * h * h * (1.0 - 2.0 * cp.multiply(kappa0, d[1:-1]))
+        limit = max_curvature * h * h * (1.0 - 2.0 * cp.multiply(kappa0, d[1:-1]))
         rate = cp.diff(bend) / h**3  # curvature rate, 1/m^2: a smooth turn, not a zigzag
         cost = (cp.max(cp.abs(d)) + cp.sum_squares(d) / n
                 + CORNER_SMOOTHNESS * h * cp.sum_squares(rate))
         problem = cp.Problem(cp.Minimize(cost),
-                             [cp.abs(bend) <= room, cp.abs(d) <= CORNER_MAX_OFFSET,
-                              d[:2] == 0, d[-2:] == 0])
+                             [cp.abs(bend) <= limit, d + moved <= bounds[nearest, 0],
+                              d + moved >= -bounds[nearest, 1], d[:2] == 0, d[-2:] == 0])
         try:
             problem.solve(solver=cp.CLARABEL)
         except cp.SolverError:
@@ -225,6 +252,16 @@ def _least_offset(x: np.ndarray, y: np.ndarray,
         if _curvature(x, y).max() <= CORNER_ACCURACY * max_curvature:
             break
     return x, y
+
+
+def _offset_from(origin: np.ndarray, normals: np.ndarray,
+                 points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per point (M, 2): the index of the nearest of the ``origin`` points (N, 2) and its
+    offset [m] from there along that point's unit normal (``normals``, N x 2, to the left)."""
+    gap = points[:, None, :] - origin[None, :, :]
+    nearest = np.argmin(np.einsum("mnk,mnk->mn", gap, gap), axis=1)
+    rows = np.arange(len(points))
+    return nearest, np.einsum("mk,mk->m", gap[rows, nearest], normals[nearest])
 
 
 def _even(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

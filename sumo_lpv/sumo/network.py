@@ -32,6 +32,10 @@ from sumo_lpv.errors import NetworkError, RouteError
 LANE_CHANGE_LENGTH = 40.0  # m
 SHARED_LANE_COST = 0.6  # lane changes, per edge on a lane shared with oncoming traffic
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
+ROOM_REACH = 4.0  # m: the road's width beside the centre-line is looked for this far
+# m: the lanes' ground is closed (widened, then narrowed) by this much, which fills the
+# seams and wedges where lanes meet at a slight angle and keeps every curve wider than it
+ROOM_CLOSING = 0.25
 
 
 @cache
@@ -61,6 +65,9 @@ class Centerline:
     lanes: tuple[int, ...]  # (N,) lane index
     signals: tuple[int, ...]  # (N,) index into ``lights`` from a stop line on, -1 elsewhere
     lights: tuple[tuple[str, int], ...]  # (traffic-light ID, link index) per signal passed
+    # (N, 2) m: how far the road of the ego's direction reaches to the left and to the right
+    # of each point (``road_room``); None: not known (no room beside the line)
+    room: np.ndarray | None = None
 
 
 def allowed_lanes(edge, vclass: str) -> list[int]:
@@ -371,11 +378,13 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
     lane_ids: list[int] = []
     signals: list[int] = []
     lights: list[tuple[str, int]] = []
+    stretches: list[int] = []  # per point: 2 k on edge k, 2 k + 1 in the junction after it
 
     def add(pts: np.ndarray, lane, signal: int = -1) -> None:
         if points and np.hypot(*(pts[0] - points[-1][-1])) < 1e-6:
             pts = pts[1:]
         if len(pts):
+            stretches.extend([2 * k + (lane.getEdge().getFunction() == "internal")] * len(pts))
             points.append(pts)
             speeds.append(np.full(len(pts), lane.getSpeed()))
             edge_ids.extend([lane.getEdge().getID()] * len(pts))
@@ -417,20 +426,90 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
             add(_half_turn(points[-1][-2:], first, spacing), via, signal)
             signal = -1
             continue
-        via = conn.getViaLaneID()
-        while via:
-            lane = net.getLane(via)
+        for lane in _via_lanes(net, conn):
             add(_resample(lane.getShape(), spacing), lane, signal)
-            nxt = [o for o in lane.getOutgoing() if o.getToLane().getEdge().getFunction()
-                   == "internal" or o.getToLane().getID() == conn.getToLane().getID()]
-            via = ""
-            for o in nxt:
-                to = o.getToLane()
-                if to.getEdge().getFunction() == "internal":
-                    via = to.getID()
-                elif o.getViaLaneID():
-                    via = o.getViaLaneID()
         if conn.getViaLaneID():
             signal = -1  # the junction's own lanes carried it
-    return Centerline(np.vstack(points), np.concatenate(speeds), tuple(edge_ids),
-                      tuple(lane_ids), tuple(signals), tuple(lights))
+    line = np.vstack(points)
+    return Centerline(line, np.concatenate(speeds), tuple(edge_ids), tuple(lane_ids),
+                      tuple(signals), tuple(lights),
+                      road_room(net, edges, vclass, line, np.asarray(stretches)))
+
+
+def _via_lanes(net, conn) -> list:
+    """The internal lanes a connection runs through, in order (none without a via lane)."""
+    lanes = []
+    via = conn.getViaLaneID()
+    while via:
+        lane = net.getLane(via)
+        lanes.append(lane)
+        nxt = [o for o in lane.getOutgoing() if o.getToLane().getEdge().getFunction()
+               == "internal" or o.getToLane().getID() == conn.getToLane().getID()]
+        via = ""
+        for o in nxt:
+            to = o.getToLane()
+            if to.getEdge().getFunction() == "internal":
+                via = to.getID()
+            elif o.getViaLaneID():
+                via = o.getViaLaneID()
+    return lanes
+
+
+def _lane_area(lanes):
+    """The ground the lanes cover: each lane's shape widened to its width (shapely),
+    closed by ROOM_CLOSING."""
+    import shapely
+
+    ground = shapely.union_all([
+        shapely.LineString(lane.getShape()).buffer(0.5 * lane.getWidth(), cap_style="flat")
+        for lane in lanes if len(lane.getShape()) > 1])
+    return ground.buffer(ROOM_CLOSING).buffer(-ROOM_CLOSING)
+
+
+def road_room(net, edges: list[str], vclass: str, points: np.ndarray,
+              stretches: np.ndarray) -> np.ndarray:
+    """(N, 2) m: how far the road the ego may use in its own direction reaches to the left
+    and to the right of each point (along the line's normal, at most ROOM_REACH m; 0 for a
+    point off that road). On edge k (``stretches`` 2 k) that road is the lanes of edge k
+    that ``vclass`` may use and the internal lanes of the route's connections into and out
+    of it; in the junction after edge k (2 k + 1) those internal lanes and the lanes of
+    edges k and k + 1. Not in it: the lanes of the opposite direction (where SUMO would map
+    a car that swings out onto them), the junction area outside the turn's own lanes, and
+    the lanes of other turns."""
+    import shapely
+
+    n = len(edges)
+    lanes = [[lane for lane in net.getEdge(e).getLanes() if lane.allows(vclass)]
+             for e in edges]
+    turns = [[lane for c in _connections(net, edges[k], edges[k + 1], vclass)
+              for lane in _via_lanes(net, c)] for k in range(n - 1)] + [[]]
+    tangent = np.gradient(points, axis=0)
+    normal = np.column_stack((-tangent[:, 1], tangent[:, 0]))
+    normal /= np.maximum(np.hypot(normal[:, 0], normal[:, 1]), 1e-12)[:, None]
+    room = np.zeros((len(points), 2))
+    for stretch in np.unique(stretches):
+        k, junction = divmod(int(stretch), 2)
+        near = (lanes[k] + turns[k] + lanes[k + 1] if junction
+                else lanes[k] + turns[k] + (turns[k - 1] if k else []))
+        area = _lane_area(near)
+        if junction:
+            shape = net.getEdge(edges[k]).getToNode().getShape()
+            if len(shape) > 2:
+                area = area.union(shapely.Polygon(shape).buffer(0))
+        at = np.flatnonzero(stretches == stretch)
+        inside = shapely.covers(area, shapely.points(points[at]))
+        for side, sign in enumerate((1.0, -1.0)):
+            room[at, side] = np.where(inside, _reach(area, points[at],
+                                                     sign * normal[at]), 0.0)
+    return room
+
+
+def _reach(area, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """Distance [m] from each point (inside ``area``) along its unit direction to the
+    edge of ``area``, at most ROOM_REACH."""
+    import shapely
+
+    rays = shapely.linestrings(np.stack((points, points + ROOM_REACH * directions), axis=1))
+    crossings = shapely.intersection(rays, area.boundary)
+    reach = shapely.distance(shapely.points(points), crossings)
+    return np.where(np.isnan(reach), ROOM_REACH, np.minimum(reach, ROOM_REACH))
