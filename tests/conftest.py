@@ -78,5 +78,6 @@ def nets(tmp_path_factory):
             "wide": sumo_networks.dead_end(root / "wide", 3),
             "corner": sumo_networks.sharp_corner(root / "corner"),
             "acute": sumo_networks.acute_corner(root / "acute"),
+            "two_way": sumo_networks.two_way_corner(root / "two_way"),
             "signals": sumo_networks.two_signals(root / "signals"),
             "straight": sumo_networks.straight(root / "straight")}

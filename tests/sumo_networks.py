@@ -145,6 +145,17 @@ def left_turn_lane(folder: Path) -> Path:
     return _netconvert(folder, "left_turn_lane", nodes, edges, "--no-turnarounds", "true")
 
 
+def two_way_corner(folder: Path) -> Path:
+    """Two-way roads with one lane each way, A<->B<->C, a 90 deg right corner at B (A->B->C)
+    of 2 m kerb radius: the corner's outside is the oncoming lane."""
+    nodes = '<node id="A" x="0" y="0" type="priority"/>\n' \
+            '<node id="B" x="120" y="0" type="priority" radius="2"/>\n' \
+            '<node id="C" x="120" y="-120" type="priority"/>'
+    edges = "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>'
+                      for a, b in ("AB", "BA", "BC", "CB"))
+    return _netconvert(folder, "two_way_corner", nodes, edges, "--no-turnarounds", "true")
+
+
 def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
     """A->B->C->D on one lane; signals at B (always green) and, ``gap`` m later, at C (red
     for ``red_s`` s first, then green)."""

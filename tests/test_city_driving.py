@@ -96,7 +96,7 @@ def test_a_dead_end_turnaround_is_driven_when_wide_and_refused_when_narrow(nets,
     assert not (tmp_path / "n" / "summary.json").exists()  # refused before it started
 
 
-@pytest.mark.parametrize("name", ["corner", "acute"])  # 90 deg, 135 deg
+@pytest.mark.parametrize("name", ["corner", "acute", "two_way"])  # 90, 135, 90 deg
 def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_path, name):
     summary, _ = run(nets[name], tmp_path / "run", density=0.0, duration=120.0,
                      ego={"route": ["AB", "BC"]})

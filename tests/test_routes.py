@@ -88,6 +88,20 @@ def test_a_sharp_corner_is_rounded_within_the_steering_limit_and_2_m_of_the_lane
     assert path_offsets(net, ["AB", "BC"], path.x, path.y).max() <= 2.0
 
 
+def test_a_corner_on_a_two_way_road_is_rounded_on_its_own_side_of_the_road(nets):
+    """One lane each way: the oncoming lanes' centres are 3.2 m from the ego's; a path
+    rounded by a distance from its lane (2 m either way) came within 1.4 m of them."""
+    import shapely
+
+    net = read_net(nets["two_way"])
+    path = smoothed(net, ["AB", "BC"]).path
+    assert np.abs(path.curvature).max() <= 0.7 * STEER_CURVATURE * 1.05
+    oncoming = shapely.MultiLineString([net.getLane(lane).getShape() for lane in ("BA_0", "CB_0")])
+    # at most half the lane width less the smallest margin (0.4 m) towards them
+    assert shapely.distance(oncoming, shapely.points(path.x, path.y)).min() >= 3.2 - 1.2
+    assert path_offsets(net, ["AB", "BC"], path.x, path.y).max() <= 2.0
+
+
 def test_the_route_area_is_the_route_and_the_junctions_it_passes(nets):
     net = read_net(nets["bus"])
     area = route_area(net, ["AB", "BD", "DC", "CE"])

@@ -45,7 +45,8 @@ CORNER_ACCURACY = 1.05
 # of about 3 m radius in netgenerate's spider networks needs it), where the body crosses
 # the centre line by up to 0.4 m, leaving 0.4 m to an oncoming car as wide centred in its
 # 3.2 m lane, and the front bumper, where SUMO places the car, stays 0.4 m inside its own
-# lane (with the margin of half the width such a corner is not drivable at all)
+# lane (with the margin of half the width such a corner is not drivable at all; the same
+# margin holds on the kerb side, where the body may then overhang the road's edge by 0.4 m)
 CORNER_MAX_OFFSET = 2.0  # m
 ROAD_MARGINS = (BodyGeometry().width / 2, 0.4)  # m
 CORNER_SMOOTHNESS = 400.0  # m^3 per (1/m^2)^2 m: weight of the curvature rate against offset

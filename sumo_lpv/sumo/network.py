@@ -12,7 +12,8 @@ another lane, the line moves across smoothly (a lane change over up to ``LANE_CH
 metres of the edge), never with a lateral jump. Where a traffic light controls the
 connection into the next edge, the points from the stop line on carry that signal
 (traffic-light ID and link index), so the ego finds its stop lines and its signal states on
-its own path.
+its own path. Each point also carries how far the road of the ego's own direction reaches
+to its left and right (``road_room``), the width the planner may round a sharp corner in.
 """
 
 from __future__ import annotations
