@@ -38,17 +38,20 @@ CORNER_ITERATIONS = 3
 CORNER_ACCURACY = 1.05
 # the corner's offset keeps the CoG within the road of the ego's own direction (``room``,
 # from the SUMO boundary: its edge's lanes, the turn's lanes and the junction, never the
-# oncoming lane) by a margin, and within CORNER_MAX_OFFSET of the lane's centre where the
-# road is wider (the bumper within 2 m of the lane SUMO reports). The margin is the first
-# of ROAD_MARGINS that makes the corner drivable: half the car's width (all of the car on
-# that road), else 0.4 m: a tight corner on a road with one lane each way (a 119 deg turn
-# of about 3 m radius in netgenerate's spider networks needs it), where the body crosses
-# the centre line by up to 0.4 m, leaving 0.4 m to an oncoming car as wide centred in its
-# 3.2 m lane, and the front bumper, where SUMO places the car, stays 0.4 m inside its own
-# lane (with the margin of half the width such a corner is not drivable at all; the same
-# margin holds on the kerb side, where the body may then overhang the road's edge by 0.4 m)
+# oncoming lane) and within CORNER_MAX_OFFSET of the lane's centre where the road is wider
+# (the bumper within 2 m of the lane SUMO reports). Inside that road by ROAD_MARGIN, half
+# the car's width (all of the car on it), as far as the corner allows: each metre the
+# corner needs beyond it costs ROAD_PENALTY metres of offset, down to ROAD_MIN_MARGIN.
+# Tight corners on roads with one lane each way need that (a 119 deg turn of about 3 m
+# radius in netgenerate's spider networks is not drivable with 0.8 m, but is with
+# 0.4 m): there the body crosses the centre line by up to 0.6 m, which leaves 0.2 m to an
+# oncoming car as wide centred in its 3.2 m lane, and the front bumper, where SUMO places
+# the car, stays 0.2 m inside its own lane (on the kerb side the body may overhang the
+# road's edge as much)
 CORNER_MAX_OFFSET = 2.0  # m
-ROAD_MARGINS = (BodyGeometry().width / 2, 0.4)  # m
+ROAD_MARGIN = BodyGeometry().width / 2  # m
+ROAD_MIN_MARGIN = 0.2  # m
+ROAD_PENALTY = 10.0
 CORNER_SMOOTHNESS = 400.0  # m^3 per (1/m^2)^2 m: weight of the curvature rate against offset
 
 
@@ -186,10 +189,10 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
     """The line (x, y) at arc lengths ``s`` moved sideways near the places ``cut`` (where
     smoothing alone would cut the corner by more than CORNER_CUT m), as little as it can
     be (``_least_offset``) for a curvature within ``max_curvature`` [1/m], within the
-    ``road`` (per point, m to its edge on the left and on the right) less the first of
-    ROAD_MARGINS that allows it: the way a driver uses the width of the road, outside
-    before a corner and inside at its apex. Places it cannot round are left as they are
-    (the smoothing after it, or the drivability check, deals with them)."""
+    ``road`` (per point, m to its edge on the left and on the right): the way a driver
+    uses the width of the road, outside before a corner and inside at its apex. Places it
+    cannot round are left as they are (the smoothing after it, or the drivability check,
+    deals with them)."""
     from scipy.ndimage import binary_dilation, label
 
     x, y = x.copy(), y.copy()
@@ -201,25 +204,26 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
         lo, hi = idx[0], idx[-1] + 1
         if hi - lo < 8:
             continue
-        for margin in ROAD_MARGINS:
-            bounds = np.clip(road[lo:hi] - margin, 0.0, CORNER_MAX_OFFSET)
-            rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, bounds)
-            if rounded is not None:
-                x[lo:hi], y[lo:hi] = rounded
-                break
+        rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, road[lo:hi])
+        if rounded is not None:
+            x[lo:hi], y[lo:hi] = rounded
     return x, y
 
 
 def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
-                  bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+                  road: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """(x, y) (evenly spaced) moved along its normals n by offsets d [m], zero with zero
     slope at both ends, minimising max |d| such that the curvature stays within
     ``max_curvature``: the bend n . p'' of the moved points against max_curvature h'^2,
     h' = h (1 - kappa0 d) the spacing the offset makes, both to first order in d (a
     quadratic program, Clarabel); relinearised on the result until the measured curvature
-    agrees. The moved line stays within ``bounds`` (per point, m to the left and to the
-    right of the line given). None when infeasible (a turn the road is too narrow for)."""
+    agrees. The moved line stays on the ``road`` (per point, m to its edge on the left and
+    on the right of the line given) as the margins above say. None when infeasible (a turn
+    the road is too narrow for)."""
     import cvxpy as cp
+
+    inner = np.clip(road - ROAD_MARGIN, 0.0, CORNER_MAX_OFFSET)  # m, left and right
+    outer = np.clip(road - ROAD_MIN_MARGIN, 0.0, CORNER_MAX_OFFSET)
 
     n = len(x)
     origin = np.column_stack((x, y))
@@ -238,11 +242,13 @@ def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
         kappa0 = (nx[1:-1] * np.diff(x, 2) + ny[1:-1] * np.diff(y, 2)) / (h * h)
         limit = max_curvature * h * h * (1.0 - 2.0 * cp.multiply(kappa0, d[1:-1]))
         rate = cp.diff(bend) / h**3  # curvature rate, 1/m^2: a smooth turn, not a zigzag
-        cost = (cp.max(cp.abs(d)) + cp.sum_squares(d) / n
+        offset = d + moved  # from the line given
+        beyond = (cp.pos(offset - inner[nearest, 0]) + cp.pos(-offset - inner[nearest, 1]))
+        cost = (cp.max(cp.abs(d)) + cp.sum_squares(d) / n + ROAD_PENALTY * cp.max(beyond)
                 + CORNER_SMOOTHNESS * h * cp.sum_squares(rate))
         problem = cp.Problem(cp.Minimize(cost),
-                             [cp.abs(bend) <= limit, d + moved <= bounds[nearest, 0],
-                              d + moved >= -bounds[nearest, 1], d[:2] == 0, d[-2:] == 0])
+                             [cp.abs(bend) <= limit, offset <= outer[nearest, 0],
+                              offset >= -outer[nearest, 1], d[:2] == 0, d[-2:] == 0])
         try:
             problem.solve(solver=cp.CLARABEL)
         except cp.SolverError:
