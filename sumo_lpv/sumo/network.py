@@ -473,10 +473,12 @@ def road_room(net, edges: list[str], vclass: str, points: np.ndarray,
     and to the right of each point (along the line's normal, at most ROOM_REACH m; 0 for a
     point off that road). On edge k (``stretches`` 2 k) that road is the lanes of edge k
     that ``vclass`` may use and the internal lanes of the route's connections into and out
-    of it; in the junction after edge k (2 k + 1) those internal lanes and the lanes of
-    edges k and k + 1. Not in it: the lanes of the opposite direction (where SUMO would map
-    a car that swings out onto them), the junction area outside the turn's own lanes, and
-    the lanes of other turns."""
+    of it; in the junction after edge k (2 k + 1) those internal lanes, the lanes of edges
+    k and k + 1 and the junction's own area (its shape: a driver swings wide into it at a
+    tight corner, and SUMO maps a car there onto one of its internal lanes, all on the
+    route's area). Not in it: the lanes of the opposite direction, where SUMO maps a car
+    that swings out before or after a corner onto the oncoming edge (off its route), and
+    every other edge."""
     import shapely
 
     n = len(edges)
