@@ -31,7 +31,7 @@ SHARP_GROWTH = 1.1
 # CORNER_ACCURACY of the target. Only there: a path at its curvature limit is harder to
 # track than a smoothed one (measured on barcelona_grid: rounding every corner raised
 # the lateral RMSE from 0.009 to 0.012 m)
-CORNER_CUT = 2.0  # m
+CORNER_CUT = 2.5  # m
 CORNER_SHARE = 0.9
 CORNER_WINDOW = 25.0  # m
 CORNER_ITERATIONS = 3
