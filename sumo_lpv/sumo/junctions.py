@@ -30,6 +30,7 @@ import shapely
 from sumo_lpv.planning.junction import Approach, Area, Foe
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import LaneVehicle, SumoBackend
+from sumo_lpv.sumo.network import via_lanes
 
 STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
 LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
@@ -183,23 +184,6 @@ def _shared_start(net, conn, through, entry: float) -> SharedStart:
     return SharedStart(tuple(lane.getID() for lane in lanes), tuple(ends.tolist()),
                        entry + shapely.line_locate_point(through, points),
                        shapely.distance(points, through))
-
-
-def via_lanes(net, conn) -> list:
-    """The internal lanes of connection ``conn``, in order (split at internal stops)."""
-    lanes = []
-    via = conn.getViaLaneID()
-    while via:
-        lane = net.getLane(via)
-        lanes.append(lane)
-        via = ""
-        for o in lane.getOutgoing():
-            to = o.getToLane()
-            if to.getEdge().getFunction() == "internal":
-                via = to.getID()
-            elif o.getViaLaneID():
-                via = o.getViaLaneID()
-    return lanes
 
 
 def _signal(conn) -> tuple[str, int] | None:

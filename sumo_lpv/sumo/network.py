@@ -427,7 +427,7 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
             add(_half_turn(points[-1][-2:], first, spacing), via, signal)
             signal = -1
             continue
-        for lane in _via_lanes(net, conn):
+        for lane in via_lanes(net, conn):
             add(_resample(lane.getShape(), spacing), lane, signal)
         if conn.getViaLaneID():
             signal = -1  # the junction's own lanes carried it
@@ -437,8 +437,9 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
                       road_room(net, edges, vclass, line, np.asarray(stretches)))
 
 
-def _via_lanes(net, conn) -> list:
-    """The internal lanes a connection runs through, in order (none without a via lane)."""
+def via_lanes(net, conn) -> list:
+    """The internal lanes a connection runs through, in order, split at internal stops (none
+    without a via lane)."""
     lanes = []
     via = conn.getViaLaneID()
     while via:
@@ -485,7 +486,7 @@ def road_room(net, edges: list[str], vclass: str, points: np.ndarray,
     lanes = [[lane for lane in net.getEdge(e).getLanes() if lane.allows(vclass)]
              for e in edges]
     turns = [[lane for c in _connections(net, edges[k], edges[k + 1], vclass)
-              for lane in _via_lanes(net, c)] for k in range(n - 1)] + [[]]
+              for lane in via_lanes(net, c)] for k in range(n - 1)] + [[]]
     tangent = np.gradient(points, axis=0)
     normal = np.column_stack((-tangent[:, 1], tangent[:, 0]))
     normal /= np.maximum(np.hypot(normal[:, 0], normal[:, 1]), 1e-12)[:, None]
