@@ -42,7 +42,6 @@ STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane
-ANY_LANE = -1
 SWING_OUT_DECEL_SHARE = 0.5  # of max_decel: the braking that keeps a swing-out room
 
 
@@ -155,17 +154,9 @@ class Ego(ABC):
                             self.planner_config.horizon)
 
     def placement_hint(self) -> tuple[str, int]:
-        """The edge and lane for ``SumoBackend.place``: the path's edge, no lane, so SUMO
-        maps the car onto the lane of that edge nearest to it, the one it is on. With the
-        path's planned lane as the hint, SUMO kept the car on the planned lane while the path
-        still ran beside it (after a corner, during a lane change): 41 rows more than
-        OFF_LANE from the reported lane's centre on the default barcelona_grid run; with no
-        lane hint, none. The path's internal lane as the hint inside junctions (where links
-        of one incoming lane start alike and SUMO may pick the other) put the front bumper
-        2.17 m from the reported lane's centre at the 135 deg corner onto the Diagonal
-        (1.69 m without); a car ahead that SUMO then misses is found by
-        ``JunctionsAhead.with_leader_in_junction``."""
-        return self.path.label(self.s)[0], ANY_LANE
+        """The edge and lane index the path has the car on, for ``SumoBackend.place``
+        (which decides how much of it to pass on to SUMO)."""
+        return self.path.label(self.s)
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
                 sur: Surroundings, yield_distance: float = float("inf")) -> StepRecord:

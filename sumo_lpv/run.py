@@ -412,6 +412,8 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "off_lane_steps": books.off_lane_steps,
         "no_lane_steps": books.no_lane_steps,
         "off_route_steps": books.off_route_steps,
+        "routes_restored": session.backend.routes_restored(scenario.ego.vehicle_id)
+        if session is not None else None,
         "max_lane_offset_m": books.max_lane_offset,
         "max_path_offset_m": session.max_path_offset if session is not None else None,
         "lane_changes": _lane_changes(log),

@@ -102,14 +102,19 @@ def test_a_corner_on_a_two_way_road_is_rounded_on_its_own_side_of_the_road(nets)
     assert path_offsets(net, ["AB", "BC"], path.x, path.y).max() <= 2.0
 
 
-def test_the_route_area_is_the_route_and_the_junctions_it_passes(nets):
+def test_the_route_area_is_the_route_and_the_links_it_takes(nets):
+    """Not every internal edge of its junctions: on the link to the bus-only BC, SUMO
+    would replace the ego's route."""
     net = read_net(nets["bus"])
     area = route_area(net, ["AB", "BD", "DC", "CE"])
     assert {"AB", "BD", "DC", "CE"} <= area and "BC" not in area
-    internal = {e.getID() for e in net.getEdges(withInternal=True)
-                if e.getFunction() == "internal"}
-    assert {e for e in internal if e.startswith((":B_", ":D_", ":C_"))} <= area
-    assert any(e.startswith(":B_") for e in area)
+    taken = {lane.getEdge().getID() for a, b in (("AB", "BD"), ("BD", "DC"), ("DC", "CE"))
+             for conn in net.getEdge(a).getConnections(net.getEdge(b))
+             for lane in (net.getLane(conn.getViaLaneID()),)}
+    assert taken <= area and all(e.startswith((":B_", ":D_", ":C_")) for e in taken)
+    to_bus_road = net.getLane(net.getEdge("AB").getConnections(net.getEdge("BC"))[0]
+                              .getViaLaneID()).getEdge().getID()
+    assert to_bus_road.startswith(":B_") and to_bus_road not in area
 
 
 def test_shortest_routes_avoid_turnarounds_where_another_way_exists(tmp_path):
@@ -190,6 +195,8 @@ def test_a_step_on_an_edge_off_the_route_is_counted(nets):
 
     area = route_area(read_net(nets["bus"]), ["AB", "BD", "DC", "CE"])
     books = _Books()
-    for edge in ("AB", ":B_0", "BC", "", "CE", "BC"):  # "": on no lane, counted there
+    # ":B_1" is the link AB -> BD, ":B_0" the one to the bus-only BC (in a junction of the
+    # route, but not on it: SUMO would replace the route there); "": on no lane
+    for edge in ("AB", ":B_1", ":B_0", "BC", "", "CE", "BC"):
         _book(books, StepRecord([], 0.0, False, False, edge == "", 0.0, "", edge), None, area)
-    assert books.off_route_steps == 2 and books.no_lane_steps == 1
+    assert books.off_route_steps == 3 and books.no_lane_steps == 1

@@ -76,6 +76,44 @@ def test_placed_ego_reports_the_commanded_pose_and_speed(networks):
         backend.close()
 
 
+def test_a_route_sumo_replaced_after_a_misplacement_is_put_back(nets):
+    """Placed on the link to the bus-only BC (a lane off its route), SUMO replaces the
+    ego's route by that link's two edges; the placements after it, back on its way, put
+    the whole route back."""
+    net = read_net(nets["bus"])
+    route = ("AB", "BD", "DC", "CE")
+    wrong = net.getLane(net.getEdge("AB").getConnections(net.getEdge("BC"))[0].getViaLaneID())
+    backend = ApiBackend("libsumo", cog_to_front=FRONT)
+    backend.start(["-n", str(nets["bus"]), "--step-length", "0.1", "--no-step-log"])
+    try:
+        backend.add_vehicle_type("t", 4.6, 1.8, 2.5)
+        backend.add_vehicle("ego", list(route), 0.0, "t")
+        while not backend.has_vehicle("ego"):
+            backend.step()
+        backend.take_control("ego")
+        v = backend.api.vehicle
+
+        def place_on(lane, at: float) -> None:
+            (ax, ay), (bx, by) = lane.getShape()[0], lane.getShape()[-1]
+            yaw = math.atan2(by - ay, bx - ax)
+            fx, fy = ax + at * (bx - ax), ay + at * (by - ay)
+            x, y = front_bumper_to_cog(fx, fy, yaw, FRONT)
+            backend.place("ego", x, y, yaw, 5.0, lane.getEdge().getID(), lane.getIndex())
+            backend.step()
+
+        place_on(wrong, 0.5)
+        assert v.getLaneID("ego") == wrong.getID()
+        assert tuple(v.getRoute("ego")) != route  # SUMO's own doing
+        for at in (0.3, 0.4, 0.5):
+            place_on(net.getLane("BD_0"), at)
+        assert v.getLaneID("ego") == "BD_0"
+        here = v.getRouteIndex("ego")
+        assert tuple(v.getRoute("ego")[here:]) == route[1:]
+        assert backend.routes_restored("ego") == 1
+    finally:
+        backend.close()
+
+
 def test_curve_of_known_radius_is_tracked_on_the_lane(networks, tmp_path):
     summary, rows = run(networks["curve"], tmp_path, density=0.0, duration=120.0,
                         ego={"route": ["AB", "BC", "CD"]})

@@ -30,8 +30,10 @@ SHARP_GROWTH = 1.1
 # relinearised up to CORNER_ITERATIONS times until the curvature is within
 # CORNER_ACCURACY of the target. Only there: a path at its curvature limit is harder to
 # track than a smoothed one (measured on barcelona_grid: rounding every corner raised
-# the lateral RMSE from 0.009 to 0.012 m)
-CORNER_CUT = 2.5  # m
+# the lateral RMSE from 0.009 to 0.012 m). CORNER_CUT is the rounding's own bound
+# (CORNER_MAX_OFFSET): a cut of 2.35 m left to the smoothing put the front bumper 2.02 m
+# from its lane (netgenerate --rand seed 2, two lanes, route of seed 4)
+CORNER_CUT = 2.0  # m
 CORNER_SHARE = 0.9
 CORNER_WINDOW = 25.0  # m
 CORNER_ITERATIONS = 3

@@ -35,10 +35,35 @@ LANE_CHANGE_MODE_OFF = 0
 # the road, unseen by the traffic); 6 in none, the front bumper at most 1.83 m from the
 # reported lane's centre. Without bit 4 a car placed on a lane its class may not use (a
 # bus lane it swerves across, a tram track it turns from) is on no lane at all. The price
-# of leaving bit 1 off: a position nearer to an edge off the route than to any lane of the
-# route makes that edge the whole route; the path's hint and its staying on the route's
-# lanes (``max_path_offset_m``) keep that from happening.
+# of leaving bit 1 off: where SUMO maps the car onto a lane that does not lead along its
+# route (a foe's internal lane beside the ego's own at the kink where a junction's lane
+# meets the next edge, the straight link while the ego turns off one that starts alike),
+# it replaces the route by that lane's two edges, and keeps it so: measured on the default
+# barcelona_grid run, from 315.6 s on the ego's route in SUMO was two edges long, foes and
+# leaders beyond the next junction no longer knew where it went. The route is therefore
+# put back at the next placement (``ApiBackend._keep_route``).
 KEEP_ROUTE_MODE = 6
+# ... except where the front bumper is beyond an end of the lane the path has the car on,
+# between two lanes: there SUMO (with bit 2) only takes a lane the point lies beside, not
+# one it lies beyond, and on the outside of the kink where a junction's lane meets the next
+# edge no lane of the route qualifies: the car was on a foe's internal lane or none
+# (spider2 seed 2, 22.3 s; the 135 deg test corner), or, where links of one lane start
+# alike, on the link the ego does not take (for 0.5-1.6 s, its route replaced). Mode 7 maps
+# onto the nearest lane of the route (and SUMO's internal lanes between its edges) by plain
+# distance; not everywhere, because inside multi-lane junctions SUMO's route lookup knows
+# only one internal lane per pair of edges (the Berlin scenario: 99 rows on no lane).
+KEEP_ROUTE_AT_LANE_ENDS = 7
+# moveToXY's lane hint: none (-1) while SUMO has the car on its route, so SUMO maps it onto
+# the lane of the hinted edge nearest to it, the one it is on. With the path's planned lane
+# as the hint, SUMO kept the car on the planned lane while the path still ran beside it
+# (after a corner, during a lane change): 41 rows more than half a lane from the reported
+# lane's centre on the default barcelona_grid run, none without; inside junctions it put
+# the front bumper 2.17 m from the reported lane's centre at the 135 deg corner onto the
+# Diagonal (1.69 m without). Once SUMO has the car on a lane off its route, that lane and
+# its replaced route win every later mapping (SUMO scores the route and the edge it is
+# on), on spider2 seed 2 for 1.6 s; then the path's lane is the hint, which SUMO prefers
+# within half a lane
+ANY_LANE = -1
 # moveToXY's matchThreshold [m]: SUMO scores every lane within it (SUMO's default 100 m:
 # about 235 us per call on barcelona_grid, 2-core VM; 10 m: about 60 us). The lanes it
 # leaves out could not have won: SUMO weighs the distance by 0.5 / step (5 at 0.1 s) per
@@ -127,10 +152,14 @@ class SumoBackend(Protocol):
     def take_control(self, vehicle_id: str) -> None:
         """SUMO stops driving the vehicle: speed and lane are set from outside."""
 
+    def routes_restored(self, vehicle_id: str) -> int:
+        """Times SUMO had replaced the route of a vehicle taken control of, and it was put
+        back (each follows a step SUMO had the car on a lane off its route)."""
+
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
         """Put the vehicle's CoG at (x, y) [m] with ``yaw`` [rad] and ``speed`` [m/s]
-        (``edge``, ``lane_index``: hints where the path has it; lane -1: any lane)."""
+        (``edge``, ``lane_index``: where the path has it, the hints SUMO may use)."""
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
         """(x [m], y [m], yaw [rad], speed [m/s]) of the vehicle's CoG."""
@@ -158,6 +187,15 @@ class SumoBackend(Protocol):
         """Vehicles in the network now."""
 
 
+class _OwnRoute(NamedTuple):
+    """A controlled vehicle's route: its edges, and the index it was last put back from
+    (where to look for the car's edge on a route that passes an edge twice)."""
+
+    edges: tuple[str, ...]
+    start: int
+    restored: int = 0  # times it was put back
+
+
 class ApiBackend:
     """libsumo or traci: both expose the same TraCI functions."""
 
@@ -175,8 +213,10 @@ class ApiBackend:
                                                     module.FatalTraCIError)
         self.gui = gui
         self.offset = cog_to_front
+        self._routes: dict[str, _OwnRoute] = {}  # of the vehicles taken control of
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
         self._lane_lengths: dict[str, float] = {}  # m
+        self._shapes: dict[str, tuple[tuple[float, float], ...]] = {}  # of hinted lanes
 
     def start(self, args: list[str]) -> None:
         """Start SUMO; SimulationError with SUMO's own words when it refuses."""
@@ -234,15 +274,65 @@ class ApiBackend:
             return False
 
     def take_control(self, vehicle_id: str) -> None:
-        self.api.vehicle.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
-        self.api.vehicle.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
+        v = self.api.vehicle
+        v.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
+        v.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
+        self._routes[vehicle_id] = _OwnRoute(tuple(v.getRoute(vehicle_id)), 0)
 
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
+        on_route = self._keep_route(vehicle_id)
         fx, fy = cog_to_front_bumper(x, y, yaw, self.offset)
-        self.api.vehicle.moveToXY(vehicle_id, edge, lane_index, fx, fy,
-                                  yaw_to_sumo_angle(yaw), KEEP_ROUTE_MODE, MATCH_RADIUS)
+        mode = (KEEP_ROUTE_AT_LANE_ENDS if on_route and self._beyond_an_end(
+            f"{edge}_{lane_index}", fx, fy) else KEEP_ROUTE_MODE)
+        self.api.vehicle.moveToXY(vehicle_id, edge, ANY_LANE if on_route else lane_index,
+                                  fx, fy, yaw_to_sumo_angle(yaw), mode, MATCH_RADIUS)
         self.api.vehicle.setSpeed(vehicle_id, speed)
+
+    def _keep_route(self, vehicle_id: str) -> bool:
+        """Put back the vehicle's route (as it was when control was taken) from its current
+        edge on, where a placement made SUMO replace it (see KEEP_ROUTE_MODE; SUMO's new
+        route is its lane's two edges); False while that cannot be done: SUMO has the car on
+        an edge off the route or on an internal lane leading elsewhere (see ANY_LANE). By
+        the edges, not the route's ID: SUMO reuses the IDs of the routes it replaced."""
+        own = self._routes.get(vehicle_id)
+        if own is None:
+            return True
+        v = self.api.vehicle
+        route, here = v.getRoute(vehicle_id), v.getRouteIndex(vehicle_id)
+        ahead = len(route) - here  # SUMO keeps the edges passed before the ones it is given
+        if ahead <= len(own.edges) and tuple(route[here:]) == own.edges[len(own.edges) - ahead:]:
+            return True
+        now = route[here]
+        if now not in own.edges[own.start:]:
+            return False
+        start = own.edges.index(now, own.start)
+        try:
+            v.setRoute(vehicle_id, list(own.edges[start:]))
+        except self.errors:
+            return False
+        self._routes[vehicle_id] = own._replace(start=start, restored=own.restored + 1)
+        return True
+
+    def _beyond_an_end(self, lane_id: str, x: float, y: float) -> bool:
+        """Whether the point (x, y) [m] lies beyond the end or before the start of the lane
+        (past the normal through its last or first point)."""
+        shape = self._shapes.get(lane_id)
+        if shape is None:
+            try:
+                shape = self._shapes[lane_id] = tuple(self.api.lane.getShape(lane_id))
+            except self.errors:  # not a lane of this network: no hint to check against
+                shape = self._shapes[lane_id] = ()
+        if len(shape) < 2:
+            return False
+        (ax, ay), (bx, by) = shape[-2], shape[-1]
+        (cx, cy), (dx, dy) = shape[0], shape[1]
+        return ((x - bx) * (bx - ax) + (y - by) * (by - ay) > 0.0
+                or (x - cx) * (dx - cx) + (y - cy) * (dy - cy) < 0.0)
+
+    def routes_restored(self, vehicle_id: str) -> int:
+        own = self._routes.get(vehicle_id)
+        return own.restored if own is not None else 0
 
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
         v = self.api.vehicle

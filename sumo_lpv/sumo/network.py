@@ -306,9 +306,14 @@ def _junction_edges(net, edges: list[str]) -> list:
 
 def route_area(net, edges: list[str]) -> frozenset[str]:
     """IDs of the edges SUMO may report the ego on while it keeps to its route ``edges``:
-    those edges and the internal edges of the junctions between them. On any other edge,
-    moveToXY without keepRoute bit 1 makes that edge the ego's whole route."""
-    return frozenset(edges) | {edge.getID() for edge in _junction_edges(net, edges)}
+    those edges and the internal edges of their connections (SUMO's own test of a lane on
+    the route: it comes from one route edge and leads to the next). On any other edge, a
+    foe's internal lane in a junction of the route included, moveToXY without keepRoute
+    bit 1 replaces the ego's route (``ApiBackend._keep_route`` puts it back)."""
+    internal = {lane.getEdge().getID() for a, b in itertools.pairwise(edges)
+                for conn in net.getEdge(a).getConnections(net.getEdge(b))
+                for lane in via_lanes(net, conn)}
+    return frozenset(edges) | internal
 
 
 def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
