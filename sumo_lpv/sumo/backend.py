@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import itertools
 import os
 import sys
 import tempfile
@@ -43,16 +44,21 @@ LANE_CHANGE_MODE_OFF = 0
 # leaders beyond the next junction no longer knew where it went. The route is therefore
 # put back at the next placement (``ApiBackend._keep_route``).
 KEEP_ROUTE_MODE = 6
-# ... except where the front bumper is beyond an end of the lane the path has the car on,
-# between two lanes: there SUMO (with bit 2) only takes a lane the point lies beside, not
-# one it lies beyond, and on the outside of the kink where a junction's lane meets the next
-# edge no lane of the route qualifies: the car was on a foe's internal lane or none
-# (spider2 seed 2, 22.3 s; the 135 deg test corner), or, where links of one lane start
-# alike, on the link the ego does not take (for 0.5-1.6 s, its route replaced). Mode 7 maps
-# onto the nearest lane of the route (and SUMO's internal lanes between its edges) by plain
-# distance; not everywhere, because inside multi-lane junctions SUMO's route lookup knows
-# only one internal lane per pair of edges (the Berlin scenario: 99 rows on no lane).
-KEEP_ROUTE_AT_LANE_ENDS = 7
+# ... except inside junctions on a link SUMO's own lookup of the route knows (per pair of
+# its edges the internal lanes of the first link between them, by lane index), and on the
+# route's edges where the front bumper is beyond an end of the lane the path has the car
+# on (in a junction, about to leave or enter it): there mode 7 maps
+# onto the nearest lane of the route by plain distance. With mode 6 SUMO only takes a lane
+# the point lies beside, not one it lies beyond: on the outside of the kink where a
+# junction's lane meets the next edge no lane of the route qualified and the car was on a
+# foe's internal lane or none (spider2 seed 2, 22.3 s; the 135 deg test corner); where
+# links of one lane start alike or merge it was on the link the ego does not take (for
+# 0.3-1.6 s, its route replaced). Not everywhere: inside multi-lane junctions the ego may
+# take a link SUMO's route lookup does not know (the Berlin scenario: 99 rows on no lane
+# with mode 7 throughout; 2-3 rows in seeds 6 and 7 with mode 7 at the end of such a
+# link's first part, before its second), and mode 7 searches the whole route (on barcelona_grid's
+# 49-edge default route 60 us a call against 20 us for mode 6, this machine, loaded).
+KEEP_ROUTE_BY_ROUTE = 7
 # moveToXY's lane hint: none (-1) while SUMO has the car on its route, so SUMO maps it onto
 # the lane of the hinted edge nearest to it, the one it is on. With the path's planned lane
 # as the hint, SUMO kept the car on the planned lane while the path still ran beside it
@@ -193,6 +199,7 @@ class _OwnRoute(NamedTuple):
 
     edges: tuple[str, ...]
     start: int
+    links: frozenset[str]  # its internal edges SUMO's route lookup knows (KEEP_ROUTE_MODE)
     restored: int = 0  # times it was put back
 
 
@@ -277,14 +284,19 @@ class ApiBackend:
         v = self.api.vehicle
         v.setSpeedMode(vehicle_id, SPEED_MODE_EXTERNAL)
         v.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_OFF)
-        self._routes[vehicle_id] = _OwnRoute(tuple(v.getRoute(vehicle_id)), 0)
+        edges = tuple(v.getRoute(vehicle_id))
+        self._routes[vehicle_id] = _OwnRoute(edges, 0, self._route_links(edges))
 
     def place(self, vehicle_id: str, x: float, y: float, yaw: float, speed: float,
               edge: str, lane_index: int) -> None:
         on_route = self._keep_route(vehicle_id)
         fx, fy = cog_to_front_bumper(x, y, yaw, self.offset)
-        mode = (KEEP_ROUTE_AT_LANE_ENDS if on_route and self._beyond_an_end(
-            f"{edge}_{lane_index}", fx, fy) else KEEP_ROUTE_MODE)
+        own = self._routes.get(vehicle_id)
+        if edge.startswith(":"):
+            by_route = own is not None and edge in own.links
+        else:
+            by_route = self._beyond_an_end(f"{edge}_{lane_index}", fx, fy)
+        mode = KEEP_ROUTE_BY_ROUTE if on_route and by_route else KEEP_ROUTE_MODE
         self.api.vehicle.moveToXY(vehicle_id, edge, ANY_LANE if on_route else lane_index,
                                   fx, fy, yaw_to_sumo_angle(yaw), mode, MATCH_RADIUS)
         self.api.vehicle.setSpeed(vehicle_id, speed)
@@ -313,6 +325,23 @@ class ApiBackend:
             return False
         self._routes[vehicle_id] = own._replace(start=start, restored=own.restored + 1)
         return True
+
+    def _route_links(self, edges: tuple[str, ...]) -> frozenset[str]:
+        """The internal edges SUMO finds between consecutive ``edges`` when it maps a car
+        onto its route (MSEdge::getInternalFollowingEdge: the link of the lowest lane index
+        that leads to the next edge, and on through an internal junction)."""
+        lane = self.api.lane
+        found: set[str] = set()
+        for edge, follower in itertools.pairwise(edges):
+            here = edge
+            while here:
+                via = next((link[4] for i in range(self.api.edge.getLaneNumber(here))
+                            for link in lane.getLinks(f"{here}_{i}")
+                            if lane.getEdgeID(link[0]) == follower), "")
+                here = lane.getEdgeID(via) if via else ""
+                if here:
+                    found.add(here)
+        return frozenset(found)
 
     def _beyond_an_end(self, lane_id: str, x: float, y: float) -> bool:
         """Whether the point (x, y) [m] lies beyond the end or before the start of the lane
