@@ -74,6 +74,19 @@ def grid3(folder: Path) -> Path:
     return folder / "grid3.net.xml"
 
 
+def spider(folder: Path) -> Path:
+    """netgenerate's spider web of 6 arms and 3 circles 70 m apart, 2 lanes each way, no
+    centre, signals: junction lanes meet the next edges at kinks and links of one lane
+    start alike (benchmarks/bench_parity.py's spider2)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    binaries.run("netgenerate", "--spider", "--seed", "2", "--spider.arm-number", "6",
+                 "--spider.circle-number", "3", "--spider.space-radius", "70",
+                 "--default.lanenumber", "2", "--spider.omit-center", "true",
+                 "--default-junction-type", "traffic_light", "--tls.cycle.time", "60",
+                 "-o", "spider.net.xml", cwd=folder)
+    return folder / "spider.net.xml"
+
+
 def _netconvert(folder: Path, name: str, nodes: str, edges: str, *options: str) -> Path:
     """netconvert plain XML given as text (the <node>/<edge> elements) into name.net.xml."""
     folder.mkdir(parents=True, exist_ok=True)

@@ -106,6 +106,21 @@ def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_pat
     assert 0.0 < summary["max_path_offset_m"] <= 2.0
 
 
+def test_sumo_has_the_ego_on_its_route_where_lanes_meet_at_kinks(tmp_path):
+    """Seed 2's route on a spider web: at the kink where a junction's lane meets the next
+    edge SUMO had the front bumper on no lane (it lies beyond the one and before the other),
+    and where links of one lane start alike on the link the ego did not take, its route
+    replaced for 1.6 s."""
+    import sumo_networks
+
+    net = sumo_networks.spider(tmp_path / "net")
+    summary, _ = run(net, tmp_path / "run", density=0.0, duration=300.0, seed=2,
+                     ego={"min_route_length": 600.0})
+    assert summary["route_completed"] and summary["collisions"] == 0
+    assert summary["no_lane_steps"] == 0 and summary["off_route_steps"] == 0
+    assert summary["routes_restored"] == 0 and summary["max_lane_offset_m"] <= 2.0
+
+
 def test_of_two_signals_7_m_apart_the_ego_stops_at_the_red_one(nets, tmp_path):
     from sumo_lpv.sumo.network import read_net
 
