@@ -6,12 +6,14 @@ import numpy as np
 import pytest
 
 from sumo_lpv.closed_loop import simulate, tracking_metrics
-from sumo_lpv.control.cascade import LPVCascade
+from sumo_lpv.control.cascade import LPVCascade, slip_gradient
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits, speed_limit
 from sumo_lpv.planning.synthetic import constant_curvature, paper_circuit, straight
 from sumo_lpv.planning.trajectory import Trajectory
+from sumo_lpv.plant_io import Robustness
 from sumo_lpv.vehicle import VehicleParams
+from sumo_lpv.vehicle.disturbances import PlantScale
 
 P = VehicleParams()
 
@@ -89,3 +91,14 @@ def test_stop_and_go_through_zero_speed_stays_finite():
     assert log["speed_mps"].max() > 4.0 and log["time_s"][-1] > first.duration + 10
     assert np.abs(log["err_lat_m"]).max() < 0.05
     assert np.abs(log["err_long_m"]).max() < 0.5
+
+
+@pytest.mark.parametrize("stiffness", [1.0, 0.5])
+def test_the_slip_gradient_is_learnt_from_cornering(stiffness):
+    """The plant's c = M a / (L Cx) of alpha_ss = kappa (b - c v^2), fitted over a lap."""
+    trajectory = Trajectory.plan(paper_circuit(), SpeedLimits(), SteadySlip.of(P))
+    controller = LPVCascade()
+    wet = Robustness(plant=PlantScale(cornering_stiffness=stiffness))
+    simulate(controller, trajectory, P, robustness=wet)
+    assert slip_gradient(controller.parts) == pytest.approx(SteadySlip.of(P).c / stiffness,
+                                                            rel=0.05)

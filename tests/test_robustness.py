@@ -154,11 +154,7 @@ def test_low_grip(case, limit):
 @pytest.mark.parametrize("case", [
     Robustness(), WET, LOADED_WET,
     Robustness(plant=PlantScale(rolling_friction=2.0, drag=2.0)),
-    # KNOWN FAILURE, issue 14 open on it: since the reference sideslip is built up along
-    # the path for every controller, the paper's cascade under noise tracks to 0.0050 m
-    # against lpv's 0.0054 m (seeds 1-3 alike); strict, so a fix shows as XPASS and fails
-    pytest.param(Robustness(sensors=NOISE), marks=pytest.mark.xfail(
-        strict=True, reason="lpv-paper 0.0050 m < lpv 0.0054 m under noise (issue 14)")),
+    Robustness(sensors=NOISE),
     Robustness(actuators=ActuatorLimits(steer_delay_s=0.1)),
 ], ids=["nominal", "wet", "loaded-wet", "friction-drag", "noise", "delay-100ms"])
 def test_lpv_has_the_lowest_lateral_error(case):

@@ -15,11 +15,17 @@ from sumo_lpv.control.dynamic import DynamicGains, DynamicLPV, dynamic_step
 from sumo_lpv.control.kinematic import KinematicGains, KinematicLPV, kinematic_feedback
 from sumo_lpv.lpv.design import Design, load_design, paper_design, sample_time_ratio
 from sumo_lpv.planning.path import ArcPath
-from sumo_lpv.vehicle.model import VehicleState, derivative
+from sumo_lpv.planning.slip import SteadySlip, steady_slip
+from sumo_lpv.vehicle.model import VehicleState
 
 MAX_EXCESS_SLIP = 0.05
 """rad: the largest sideslip beyond the model's that the yaw is corrected for (a plant with
 half the cornering stiffness and 1.5 times the mass has 0.035 rad at 1.5 m/s^2)."""
+SLIP_EVIDENCE_ACCEL = 0.2
+"""m/s^2: the model's slip gradient counts as much as this lateral acceleration held over
+the estimate's time constant, and samples below it count less; the rear slip it brings
+(0.002 rad at nominal grip) is that of the estimator's error under the noise set (0.0017
+rad RMS)."""
 
 
 class CascadeParts(NamedTuple):
@@ -28,59 +34,75 @@ class CascadeParts(NamedTuple):
     kinematic: KinematicGains
     dynamic: DynamicGains
     outer_every: int  # inner samples per outer sample
-    slip_blend: float  # per-sample gain of the excess-slip low-pass (0: no correction)
+    slip: SteadySlip  # the model's steady-state sideslip
+    yaw_arm: float  # I / (a M) [m]: yaw acceleration the rear force balance takes away
+    max_yaw_accel: float  # rad/s^2: Cx delta_max a / I, beyond it the reference jumped
+    slip_blend: float  # per-sample gain of the slip-gradient estimate (0: no correction)
     smooth_blend: float  # per-sample gain of the feedback smoothing (1: held, the paper's)
     predictor: DelayPredictor
-    memory: np.ndarray  # (10,): see MEMORY
+    memory: np.ndarray  # (11,): see MEMORY
 
 
 MEMORY = ("inner calls", "K_C x_C v [m/s]", "K_C x_C omega [rad/s]", "theta_e [rad]",
-          "v_cmd [m/s]", "omega_cmd [rad/s]", "excess slip [rad]", "smoothed K_C x_C v",
-          "smoothed K_C x_C omega", "model sideslip [rad]")
+          "v_cmd [m/s]", "omega_cmd [rad/s]", "rear slip x rear accel [rad m/s^2]",
+          "rear accel^2 [m^2/s^4]", "smoothed K_C x_C v", "smoothed K_C x_C omega",
+          "last reference yaw rate [rad/s]")
 
 
 @njit(cache=True)
-def _advance_model_slip(parts, state):
-    """One Euler step of the model's sideslip alpha_m (memory[9]) driven by the measured
-    speed and yaw rate and the latest commands to act; alpha_m = alpha below v_min."""
+def _learn_slip_gradient(parts, state, ref):
+    """One sample of the least-squares fit of the rear tyre slip s_R = b omega / v - alpha
+    to its steady state c a_R: memory[6] and memory[7] low-pass s_R a_R and a_R^2.
+
+    a_R = v omega - (I / a M) omega_ref' is the lateral acceleration the rear axle carries
+    (F_yR = (a M v omega - I omega') / L), with the reference's yaw acceleration: the
+    measured one would be the derivative of a noisy yaw rate. Each sample counts as much
+    as a_R^2 / SLIP_EVIDENCE_ACCEL^2 (at most 1): on a straight the fit is held, not
+    forgotten."""
     m = parts.memory
-    if state.speed < parts.dynamic.v_min:
-        m[9] = state.slip
+    yaw_accel = (ref.yaw_rate - m[10]) / parts.dynamic.sample_time_s
+    m[10] = ref.yaw_rate
+    if state.speed < parts.dynamic.v_min or abs(yaw_accel) > parts.max_yaw_accel:
         return
-    pred, last = parts.predictor, parts.dynamic.memory
-    horizon = max(pred.n_force, pred.n_steer)
-    force = pred.sent[horizon - pred.n_force, 0] if pred.n_force else last[0]
-    steer = pred.sent[horizon - pred.n_steer, 1] if pred.n_steer else last[1]
-    rate = derivative(state.x, state.y, state.yaw, state.speed, m[9], state.yaw_rate,
-                      force, steer, pred.model)[4]
-    m[9] += parts.dynamic.sample_time_s * rate
+    accel = state.speed * state.yaw_rate - parts.yaw_arm * yaw_accel
+    rear_slip = parts.slip.b * state.yaw_rate / state.speed - state.slip
+    blend = parts.slip_blend * min(1.0, (accel / SLIP_EVIDENCE_ACCEL) ** 2)
+    m[6] += blend * (rear_slip * accel - m[6])
+    m[7] += blend * (accel * accel - m[7])
+
+
+@njit(cache=True)
+def slip_gradient(parts):
+    """The plant's c [s^2/m] in alpha_ss = kappa (b - c v^2) as fitted so far: the
+    model's M a / (L Cx) until cornering has shown another (``_learn_slip_gradient``)."""
+    prior = SLIP_EVIDENCE_ACCEL * SLIP_EVIDENCE_ACCEL
+    m = parts.memory
+    return (m[6] + parts.slip.c * prior) / (m[7] + prior)
+
+
+@njit(cache=True)
+def _excess_slip(parts, ref):
+    """Sideslip [rad] the plant has beyond the reference's: kappa (c - c_plant) v^2 on the
+    reference's speed and the lagged curvature its sideslip is built on."""
+    extra = SteadySlip(0.0, slip_gradient(parts) - parts.slip.c)
+    excess = steady_slip(extra, ref.speed, ref.slip_curvature)
+    return min(max(excess, -MAX_EXCESS_SLIP), MAX_EXCESS_SLIP)
 
 
 @njit(cache=True)
 def _outer(parts, state, ref):
-    """Kinematic feedback, with the yaw offset by the low-passed sideslip the model does not
-    expect (``excess``): the measured sideslip minus the one the model's own sideslip
-    equation gives for the measured speed, yaw rate and steering (``_advance_model_slip``).
-    The reference yaw assumed the model's tyres; with other tyres (a wet road) the car then
-    still points where its true sideslip carries it along the path. On the model itself the
-    excess is nil, whatever the reference: the comparison with the reference's own sideslip
-    instead would act on every mismatch of a SUMO path's curvature and heading too (it
-    doubled the lateral RMSE of the default run)."""
+    """Kinematic feedback towards the reference yaw less the plant's excess sideslip."""
     m = parts.memory
+    excess = 0.0
     if parts.slip_blend > 0.0:
-        excess = 0.0
-        if state.speed >= parts.dynamic.v_min:
-            excess = min(max(state.slip - m[9], -MAX_EXCESS_SLIP), MAX_EXCESS_SLIP)
-        m[6] += parts.slip_blend * (excess - m[6])
-        _advance_model_slip(parts, state)
-    seen = VehicleState(state.x, state.y, state.yaw + m[6], state.speed, state.slip,
-                        state.yaw_rate)
+        _learn_slip_gradient(parts, state, ref)
+        excess = _excess_slip(parts, ref)
     if int(m[0]) % parts.outer_every == 0:
-        m[1], m[2], m[3] = kinematic_feedback(parts.kinematic, seen, ref.x, ref.y, ref.yaw,
-                                              ref.speed)
+        m[1], m[2], m[3] = kinematic_feedback(parts.kinematic, state, ref.x, ref.y,
+                                              ref.yaw - excess, ref.speed)
     m[0] += 1.0
-    m[7] += parts.smooth_blend * (m[1] - m[7])
-    m[8] += parts.smooth_blend * (m[2] - m[8])
+    m[8] += parts.smooth_blend * (m[1] - m[8])
+    m[9] += parts.smooth_blend * (m[2] - m[9])
 
 
 @njit(cache=True)
@@ -90,8 +112,8 @@ def cascade_step(parts, state, ref):
     m = parts.memory
     _outer(parts, state, ref)
     hold = ref.speed <= 0.0 and ref.accel <= 0.0 and state.speed < HOLD_BELOW
-    m[4] = 0.0 if hold else max(0.0, ref.speed * math.cos(m[3]) + m[7])
-    m[5] = ref.yaw_rate + m[8]
+    m[4] = 0.0 if hold else max(0.0, ref.speed * math.cos(m[3]) + m[8])
+    m[5] = ref.yaw_rate + m[9]
     # below v_min the steering barely turns the car: nothing to predict, and the
     # low-speed model's fast sideslip would make the prediction ring
     ahead = predict(parts.predictor, state) if state.speed >= parts.dynamic.v_min else state
@@ -106,9 +128,25 @@ class Refinements:
 
     - ``low_speed_force``: the resistance the linear model misses below v_min
       (``sumo_lpv.control.dynamic``).
-    - ``slip_time_constant_s``: the yaw is offset by the low-passed excess of the measured
-      sideslip over the model's (``_outer``), so that a plant with other tyres still drives
-      along the path (None: off).
+    - ``slip_time_constant_s``: the reference yaw assumes the model's steady sideslip
+      kappa (b - c v^2) (``planning.slip``); a plant with other tyres or load has another
+      slip gradient c = M a / (L Cx), a property of tyres and road that changes slowly. It
+      is fitted over this time constant from the measured rear tyre slip
+      (``_learn_slip_gradient``), and the yaw reference is offset by the sideslip the
+      fitted c adds on the reference's own curvature and speed (``_excess_slip``), so the
+      car still points where its sideslip carries it along the path (None: off). The
+      correction is a feedforward: it does not feed the measured sideslip, noisy and
+      answering the steering within 0.1 s, back into the yaw. (The earlier correction by
+      the low-passed measured sideslip minus the model's, both at the same steering, did:
+      it put the estimator's sideslip error (0.7 mrad RMS at 0.2-10 Hz) into the yaw
+      under noise, and it over-corrected low grip by L / (2 a) = 1.18, as the two
+      sideslips at equal steering differ by half the whole lateral force's, not by the
+      rear axle's share of it.) 2 s: longer than a corner's entry (where the force
+      balance behind the fit leaves out the sideslip's own transient), shorter than a
+      corner, so the first corner teaches the grip. The yaw-rate reference is not offset
+      by the excess's rate: the plant's sideslip builds up at its own pace, which the
+      outer loop follows; fed forward it turned the car in ahead of its sideslip (wet
+      circuit lateral RMSE 0.0055 m against 0.0026 m).
     - ``smoothing_time_constant_s``: the pose feedback K_C x_C, which changes every 0.1 s,
       reaches the inner loop through a first-order low-pass instead of as a staircase
       (None: held, the paper's zero-order hold).
@@ -117,7 +155,7 @@ class Refinements:
     """
 
     low_speed_force: bool = True
-    slip_time_constant_s: float | None = 0.1
+    slip_time_constant_s: float | None = 2.0
     smoothing_time_constant_s: float | None = 0.05
     delay_prediction: bool = True
 
@@ -174,8 +212,11 @@ class LPVCascade:
             settings.dynamic.sigma_offset, h, dyn_point, refinements.low_speed_force,
         )
         delays = delays_s if refinements.delay_prediction else (0.0, 0.0)
+        p = self.params
         self.parts = CascadeParts(
             self.kinematic.gains, self.dynamic.gains, self.outer_every,
+            SteadySlip.of(self.params), p.yaw_inertia / (p.a * p.mass),
+            p.cornering_stiffness * p.max_steer * p.a / p.yaw_inertia,
             _blend(refinements.slip_time_constant_s, h, 0.0),
             _blend(refinements.smoothing_time_constant_s, h, 1.0),
             delay_predictor(self.params, *delays, h), np.zeros(len(MEMORY)))

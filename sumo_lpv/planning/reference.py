@@ -27,6 +27,7 @@ class ReferencePoint(NamedTuple):
     accel: float = 0.0
     curvature: float = 0.0  # 1/m, of the path
     sideslip: float = 0.0  # rad, path heading minus yaw: the sideslip the yaw assumes
+    slip_curvature: float = 0.0  # 1/m, the lagged curvature that sideslip is built on
 
 
 @njit(cache=True)
@@ -37,7 +38,7 @@ def reference_point(grid, table, s, v, a, slip):
     build_up = (kappa - kappa_slip) / RELAXATION_LENGTH  # d(kappa_slip)/ds, 1/m^2
     return ReferencePoint(x, y, heading - alpha, v,
                           v * kappa - steady_slip_rate(slip, v, a, kappa_slip, build_up), a,
-                          kappa, alpha)
+                          kappa, alpha, kappa_slip)
 
 
 def reference_at(path: ArcPath, s: float, v: float, a: float,
