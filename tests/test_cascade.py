@@ -6,13 +6,14 @@ import numpy as np
 import pytest
 
 from sumo_lpv.closed_loop import simulate, tracking_metrics
+from sumo_lpv.control.base import ReferencePoint
 from sumo_lpv.control.cascade import LPVCascade, slip_gradient
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits, speed_limit
 from sumo_lpv.planning.synthetic import constant_curvature, paper_circuit, straight
 from sumo_lpv.planning.trajectory import Trajectory
 from sumo_lpv.plant_io import Robustness
-from sumo_lpv.vehicle import VehicleParams
+from sumo_lpv.vehicle import VehicleParams, VehicleState
 from sumo_lpv.vehicle.disturbances import PlantScale
 
 P = VehicleParams()
@@ -102,3 +103,15 @@ def test_the_slip_gradient_is_learnt_from_cornering(stiffness):
     simulate(controller, trajectory, P, robustness=wet)
     assert slip_gradient(controller.parts) == pytest.approx(SteadySlip.of(P).c / stiffness,
                                                             rel=0.05)
+
+
+def test_a_step_of_the_reference_yaw_rate_teaches_no_grip():
+    """A new path may step the reference yaw rate; the car's yaw does not accelerate so."""
+    controller = LPVCascade()
+    state = VehicleState(0.0, 0.0, 0.0, 5.0, -0.005, 0.2)
+    ref = ReferencePoint(0.0, 0.0, 0.0, 5.0, 0.2, 0.0, 0.04, 0.0, 0.04)
+    for _ in range(300):
+        controller.step(state, ref)
+    learnt = slip_gradient(controller.parts)
+    controller.step(state, ref._replace(yaw_rate=0.5))
+    assert slip_gradient(controller.parts) == pytest.approx(learnt, rel=1e-3)
