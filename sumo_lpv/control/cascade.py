@@ -215,7 +215,7 @@ class LPVCascade:
         p = self.params
         self.parts = CascadeParts(
             self.kinematic.gains, self.dynamic.gains, self.outer_every,
-            SteadySlip.of(self.params), p.yaw_inertia / (p.a * p.mass),
+            SteadySlip.of(p), p.yaw_inertia / (p.a * p.mass),
             p.cornering_stiffness * p.max_steer * p.a / p.yaw_inertia,
             _blend(refinements.slip_time_constant_s, h, 0.0),
             _blend(refinements.smoothing_time_constant_s, h, 1.0),
