@@ -279,26 +279,33 @@ class EgoDriver(Ego):
         return min(SWING_OUT_ROOM, max(sur.leader_gap - p.min_gap - braking, 0.0))
 
     def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
-        """``traffic_of`` with the stop the junctions ahead ask for (the planner stops
-        ``stop_line_margin`` before it: given that much further, the front bumper stops
-        at the waiting place itself)."""
+        """``traffic_of`` with the stop the junctions ahead ask for, or the place to wait
+        for a planned lane change's gap (``LanePlan.wait_at``), the nearer (the planner
+        stops ``stop_line_margin`` before it: given that much further, the front bumper
+        stops at the waiting place itself)."""
         traffic = traffic_of(sur, light)
-        if self.junctions is None:
-            return traffic
         front = self.s + self.front
-        stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
+        stop = math.inf
+        if self.junctions is not None:
+            stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
+        if self.lanes is not None:  # where it waits for a planned lane change's gap
+            stop = min(stop, self.lanes.wait_at(self.path, self.s, self.planner_config.horizon)
+                       + self.front)
         return traffic._replace(
             yield_distance=stop - front + self.planner_config.stop_line_margin)
 
     def _change_lane(self, now: float, sur: Surroundings, light: SignalAhead | None,
                      yield_distance: float, path_edge: str, path_lane: int) -> None:
-        """Change lane for speed when the lane plan says so (``lane_change``): only on
-        the path's own lane (no planned change under way), the path rebuilt from where
-        the reference car is, the planner, the inner loop and the controller kept."""
+        """Change lane when the lane plan says so (``lane_change``): for a planned change
+        it waits for, or for speed only on the path's own lane (no change under way); the
+        path rebuilt from where the reference car is, the planner, the inner loop and the
+        controller kept."""
         assert self.lanes is not None and self.planner is not None
-        if sur.edge.startswith(":") or (sur.edge, sur.lane_index) != (path_edge, path_lane):
-            return
         s_ref = max(float(self.planner.car[0]), self.s)
+        planned = self.lanes.pending(self.path, sur.edge, sur.lane_index, s_ref) is not None
+        if sur.edge.startswith(":") or (
+                not planned and (sur.edge, sur.lane_index) != (path_edge, path_lane)):
+            return
         limit = float(self.path.speed_limits[min(int(np.searchsorted(self.path.path.s, s_ref)),
                                                  len(self.path.speed_limits) - 1)])
         own = Own(self.speed, limit, sur.leader_gap, sur.leader_speed,
@@ -306,7 +313,7 @@ class EgoDriver(Ego):
                   self.planner_config.min_gap)
         full = self._full_lanes(sur.edge, sur.lane_index)
         lanes = self.backend.neighbour_lanes(self.vehicle_id) \
-            if slow_lane(own) or sur.lane_index in full else []
+            if planned or slow_lane(own) or sur.lane_index in full else []
         path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index,
                                  full)
         if path is not None:
@@ -336,9 +343,11 @@ class EgoDriver(Ego):
                              path_lane: int) -> int:
         """+1 / -1 when the path leads to the left / right of SUMO's current ``lane`` of
         ``edge`` within the look-ahead (a lane change is coming or under way), else 0.
-        Never inside junctions: parallel junction lanes are not lane changes.
+        Never inside junctions: parallel junction lanes are not lane changes; nor while
+        it keeps its lane for a planned change's gap (``LanePlan.pending``).
         (``path_edge``, ``path_lane``: the path's label where the car is.)"""
-        if edge.startswith(":"):
+        if edge.startswith(":") or (self.lanes is not None and self.lanes.pending(
+                self.path, edge, lane, self.s) is not None):
             return 0
         if path_edge != edge or path_lane == lane:
             path_edge, path_lane = self.path.label(self.s + LANE_CHANGE_LOOK_AHEAD)

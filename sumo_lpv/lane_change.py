@@ -21,6 +21,28 @@ was seen, the ego keeps ``SWING_OUT_ROOM`` more to its slow leader for as long a
 lane stays slow on that edge (also while the lane beside stands, e.g. at a red), to pull
 out from a standstill.
 
+Planned (strategic) changes are made the same way. The lane plan (``network.choose_lanes``)
+puts the change its next turn needs on an edge, and the centre-line moves across there along
+a fixed stretch (``network.planned_change_start``). Driven as it is, that move came whatever
+drove beside it: barcelona_grid, density 120, seeds 2 and 5, ~460 s on Dne13, the target
+lane's follower came alongside at the ego's speed, the planner's side constraint braked the
+ego 13 -> 3.4 m/s, but the fixed move carried it into the car. So a single-lane planned change
+on an edge long enough (HOLD_MIN before its start, a change from a standstill after it) is
+made tactically: the ego keeps its lane, changes from where it is (``changed_path``) as soon
+as the target lane's leader and follower gaps allow (``gaps_allow``, no dwell, no cooldown:
+the route needs it), and until then treats the start of the fixed move (less HOLD_MARGIN) as
+a stop it may not pass (``wait_at``; seen from the edges before, so it slows in time): if the
+gap never comes it waits there, in its lane, for one; while it waits it keeps SWING_OUT_ROOM
+to a slow leader. No lateral move starts while a car is beside it on the target lane.
+Changes across two lanes at once, and those on edges too short to wait on (the short links
+of the Diagonal's junctions), keep the fixed move (with the planner's side constraint).
+
+Why not (only) the other fix, a lane plan that moves into the turn lane as early as it can:
+an earlier change still comes at a fixed place, where a car may be alongside as well; it
+moves the ego into the turn lanes' queues blocks ahead of its turn; and it changes the plan
+of every route. Where the gap comes is traffic's choice, so the decision must be taken where
+the car is, with a place to wait at when it does not come.
+
 The path is rebuilt from where the reference car is (``changed_path``): the same arc
 lengths, points and stop lines up to there, then a cosine blend from the old path into
 the new lane over ``change_length`` metres, then the new lane plan; no lateral jump.
@@ -35,7 +57,13 @@ import numpy as np
 
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import FOLLOWER_WINDOW, LaneVehicle, NeighbourLane
-from sumo_lpv.sumo.network import Centerline
+from sumo_lpv.sumo.network import (
+    Centerline,
+    choose_lanes,
+    is_turnaround,
+    planned_change_start,
+    route_centerline,
+)
 
 CHANGE_TIME = 3.5  # s of driving that a lane change takes ...
 MIN_CHANGE_LENGTH = 15.0  # m, ... but never shorter ...
@@ -65,6 +93,11 @@ BLEND_SPACING = 0.5  # m between the points of the blend
 # m at the start of a lane's continuation behind a standing queue, below which it is full:
 # the ego (3 m), its standing gap (2.5 m) and SWING_OUT_ROOM (12.25 m), 2 m to spare
 FULL_ROOM = 20.0
+# m of the edge before the start of a planned change's fixed move: the waiting car's rear (up
+# to HOLD_MIN - HOLD_MARGIN behind its CoG) is off the junction; on shorter stretches the
+# fixed move is kept
+HOLD_MIN = 4.0
+HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
 
 
 def change_length(speed: float) -> float:
@@ -230,28 +263,45 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
     return path.joined(s_join, tail)
 
 
+class PlannedChange(NamedTuple):
+    """A single-lane change of the lane plan that the ego makes tactically (module doc)."""
+
+    k: int  # index of its edge in the route
+    lane: int  # SUMO lane index the path enters that edge by ...
+    target: int  # ... and leaves it by
+    wait_at: float  # m, arc length of the CoG on the path not to pass before the change
+
+
 class LanePlan:
     """The ego's lane plan over its ``route`` and its tactical changes (see module doc):
-    ``change`` decides and, when it changes lane, returns the rebuilt path."""
+    ``change`` decides and, when it changes lane, returns the rebuilt path; ``wait_at``
+    is where the ego waits for a planned change's gap."""
 
     def __init__(self, net, route: list[str], vclass: str, smoothing: float,
                  max_curvature: float) -> None:
-        """``smoothing`` [m] and ``max_curvature`` [1/m]: as the ego's reference path."""
+        """``smoothing`` [m] and ``max_curvature`` [1/m]: as the ego's reference path
+        (whose lanes are ``network.choose_lanes`` of the whole route)."""
         self.net, self.route, self.vclass = net, route, vclass
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
+        self.planned_changes = 0  # planned changes made tactically
         self._k = 0  # index in ``route`` of the edge the ego was last on
         self._on: tuple[str, int] = ("", -1)  # (edge, lane) of the last decision
+        self._waits = False  # at the last decision, for a planned change behind a slow leader
         self._through: dict[int, dict[int, float]] = {}
         self._next: dict[int, dict[int, tuple[str, str, float]]] = {}
-        self._edge_end: dict[tuple[int, str], float] = {}  # (id of path, edge): end s [m]
+        # the lanes (entry, exit) of the path's edges from route index _plan_from on
+        self._plan_from, self._plan = 0, choose_lanes(net, route, vclass)
+        self._planned: tuple[ReferencePath | None, dict[int, tuple[float, float]],
+                             list[PlannedChange]] = (None, {}, [])
 
     def change(self, now: float, path: ReferencePath, s: float, own: Own,
                lanes: list[NeighbourLane], edge: str, lane: int,
                full: frozenset[int] = frozenset()) -> ReferencePath | None:
         """The path into the lane beside when the ego (at arc length ``s`` [m] of ``path``,
         on ``lane`` of ``edge``; ``full``: lanes whose continuation is full) changes lane
-        now, else None."""
+        now, else None: for a planned change (``pending``) as soon as the gaps allow, else
+        for speed (``LaneChooser``)."""
         k = self._index(edge)
         if k is None:
             return None
@@ -259,17 +309,73 @@ class LanePlan:
             from sumo_lpv.sumo.network import through_lanes
 
             self._through[k] = through_lanes(self.net, self.route[k:], self.vclass)
-        own = own._replace(edge_left=self._end_of(path, s, edge) - s)
+        own = own._replace(edge_left=self._of(path)[0].get(k, (s, s))[1] - s)
         if (edge, lane) != self._on:
             self._on, self.chooser.wants = (edge, lane), False
+        planned = self.pending(path, edge, lane, s)
+        self._waits = planned is not None and slow_lane(own)
+        if planned is not None:
+            beside = next((n for n in lanes if n.lane_index == planned.target), None)
+            if beside is None or not gaps_allow(own, beside, change_length(own.speed)):
+                return None
+            self.planned_changes += 1
+            return self._changed(path, s, k, planned.target, own.speed)
         target = self.chooser.choose(now, own, lanes, self._through[k], lane, full)
-        if target is None:
-            return None
-        from sumo_lpv.sumo.network import route_centerline
+        return None if target is None else self._changed(path, s, k, target, own.speed)
 
+    def pending(self, path: ReferencePath, edge: str, lane: int,
+                s: float) -> PlannedChange | None:
+        """The planned change the ego (at arc length ``s`` [m] of ``path``, on ``lane`` of
+        ``edge``) is to make tactically now or wait for (None: none, or its fixed move is
+        being driven)."""
+        return next((c for c in self._changes_of(path) if self.route[c.k] == edge
+                     and c.lane == lane and s <= c.wait_at + HOLD_MARGIN), None)
+
+    def wait_at(self, path: ReferencePath, s: float, horizon: float) -> float:
+        """Arc length [m] of ``path`` that the ego's CoG (now at ``s``) may not pass before
+        the next planned change within ``horizon`` m is made (inf: none)."""
+        for c in self._changes_of(path):
+            if c.wait_at + HOLD_MARGIN < s:
+                continue
+            return c.wait_at if c.wait_at - s <= horizon else math.inf
+        return math.inf
+
+    def _changed(self, path: ReferencePath, s: float, k: int, target: int,
+                 speed: float) -> ReferencePath:
+        """``path`` changed at ``s`` [m] (on route edge ``k``, at ``speed`` [m/s]) into
+        lane ``target`` and the plan of the rest of the route from there."""
         centre = route_centerline(self.net, self.route[k:], self.vclass, first_lane=target)
-        return changed_path(path, s, change_length(own.speed), centre, self.smoothing,
+        self._plan_from = k
+        self._plan = choose_lanes(self.net, self.route[k:], self.vclass, first_lane=target)
+        return changed_path(path, s, change_length(speed), centre, self.smoothing,
                             self.max_curvature)
+
+    def _of(self, path: ReferencePath) -> tuple[dict[int, tuple[float, float]],
+                                                 list[PlannedChange]]:
+        """Of ``path``: per route index, where [m] it runs on that edge (``_stretches``),
+        and the planned changes made tactically (module doc), in route order."""
+        if self._planned[0] is not path:
+            stretches = _stretches(path, self.route)
+            self._planned = (path, stretches, self._tactical_changes(stretches))
+        return self._planned[1:]
+
+    def _changes_of(self, path: ReferencePath) -> list[PlannedChange]:
+        return self._of(path)[1]
+
+    def _tactical_changes(self, stretches: dict[int, tuple[float, float]]
+                          ) -> list[PlannedChange]:
+        found = []
+        for k, lanes in enumerate(self._plan, start=self._plan_from):
+            if abs(lanes[0] - lanes[1]) != 1 or k not in stretches or (
+                    k and is_turnaround(self.net, self.route[k - 1], self.route[k],
+                                        self.vclass)):
+                continue
+            start = planned_change_start(self.net, self.route[k], lanes)
+            begin, end = stretches[k]
+            wait = begin + start - HOLD_MARGIN
+            if start >= HOLD_MIN and end - wait >= MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN:
+                found.append(PlannedChange(k, *lanes, wait))
+        return found
 
     def continuations(self, edge: str) -> dict[int, tuple[str, str, float]]:
         """Per lane index of ``edge`` (on the route): its ID, the lane of the next route
@@ -286,8 +392,9 @@ class LanePlan:
         return self._next[k]
 
     def keeps_room(self, edge: str, lane: int) -> bool:
-        """The ego (on ``lane`` of ``edge``) keeps SWING_OUT_ROOM to its leader now."""
-        return self.chooser.wants and (edge, lane) == self._on
+        """The ego (on ``lane`` of ``edge``) keeps SWING_OUT_ROOM to its leader now: it
+        wants a faster lane, or waits for a planned change's gap behind a slow leader."""
+        return (self.chooser.wants or self._waits) and (edge, lane) == self._on
 
     def _index(self, edge: str) -> int | None:
         """Index of ``edge`` in the route, at or after the last one (None: not on it)."""
@@ -296,12 +403,19 @@ class LanePlan:
             return self._k
         return None
 
-    def _end_of(self, path: ReferencePath, s: float, edge: str) -> float:
-        """Arc length [m] where ``path`` leaves ``edge`` after ``s``."""
-        key = (id(path), edge)
-        if key not in self._edge_end:
-            end = s
-            while end < path.length and path.label(end)[0] == edge:
-                end += 1.0
-            self._edge_end = {key: min(end, path.length)}
-        return self._edge_end[key]
+
+
+def _stretches(path: ReferencePath, route: list[str],
+               step: float = 0.5) -> dict[int, tuple[float, float]]:
+    """Per route index, the arc lengths [m] (first, last, every ``step`` m) of ``path`` on
+    that edge of ``route``."""
+    found: dict[int, tuple[float, float]] = {}
+    k, s = 0, 0.0
+    while s <= path.length:
+        edge = path.label(s)[0]
+        if k + 1 < len(route) and edge == route[k + 1] and edge != route[k]:
+            k += 1
+        if edge == route[k]:
+            found[k] = (found.get(k, (s, s))[0], s)
+        s += step
+    return found

@@ -208,3 +208,19 @@ def crossroads(folder: Path, minor_lanes: int = 1) -> Path:
     edges = "\n".join(edge(a, b) for n, _, _ in arms for a, b in ((n, "C"), ("C", n)))
     return _netconvert(folder, f"crossroads{minor_lanes}", nodes, edges, "--no-turnarounds",
                        "true")
+
+
+def turn_lane_beside_bus_lane(folder: Path) -> Path:
+    """A->B (150 m, two lanes, lane 1 a bus lane), B->C (60 m, two lanes); at C a one-lane
+    road left to D (150 m, the turn only from lane 1 of BC) and one straight on to E
+    (190 m): a car from AB must change to lane 1 on the short BC for the left turn."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 150, 0), ("C", 210, 0), ("D", 210, 150),
+                       ("E", 400, 0)))
+    edges = ('<edge id="AB" from="A" to="B" numLanes="2" speed="13.89">'
+             '<lane index="1" allow="bus"/></edge>\n'
+             '<edge id="BC" from="B" to="C" numLanes="2" speed="13.89"/>\n'
+             '<edge id="CD" from="C" to="D" numLanes="1" speed="13.89"/>\n'
+             '<edge id="CE" from="C" to="E" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "turn_lane_beside_bus_lane", nodes, edges,
+                       "--no-turnarounds", "true")

@@ -8,6 +8,7 @@ import math
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from sumo_lpv.config import load_scenario
@@ -286,3 +287,40 @@ def test_a_lane_leading_into_a_full_standing_queue_is_left_before_the_junction(n
     assert summary["status"] == "completed" and summary["collisions"] == 0
     assert summary["speed_lane_changes"] == 1 and summary["lane_changes"] == 1
     assert summary["rmse_lat_m"] < 0.05
+
+
+def _alongside(first: int) -> str:
+    """Three cars on the bus lane AB_1, on into BC_1 and left at C, that keep their lane:
+    one each second from ``first`` s, at the speed limit."""
+    return ('<vType id="alongside" vClass="bus" length="5" maxSpeed="13.89" accel="2" '
+            'lcStrategic="0" lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>\n' + "".join(
+                f'<vehicle id="beside{t}" type="alongside" depart="{t}" departLane="1" '
+                f'departSpeed="max"><route edges="AB BC CD"/></vehicle>\n'
+                for t in range(first, first + 3)))
+
+
+# 3 s: alongside where the ego would be at full speed (it needs ~15 s on AB), as with the
+# plan's fixed move (main before: a collision); 9 s: alongside where it waits
+@pytest.mark.parametrize("first", [3, 9])
+def test_a_planned_change_with_cars_alongside_on_the_target_lane_is_made_behind_them(
+        tmp_path, first):
+    """The ego's plan changes from lane 0 to lane 1 on the 60 m BC for the left turn at C;
+    cars on the bus lane beside it come alongside as it gets there. The ego keeps its lane
+    and waits for the gap (``LanePlan.wait_at``): no collision, the change behind the last
+    of them, the turn made."""
+    import sumo_networks
+
+    net = sumo_networks.turn_lane_beside_bus_lane(tmp_path / "net")
+    routes = tmp_path / "alongside.rou.xml"
+    routes.write_text(f"<routes>\n{_alongside(first)}</routes>\n")
+    scenario = load_scenario(net, {
+        "output": {"plots": False}, "density": 0.0, "duration": 80.0, "stuck_after": 30.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"]}})
+    summary = execute(scenario, tmp_path / "run").summary
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["lane_changes"] == 1 and summary["ssm_serious_conflicts"] == 0
+    log = pd.read_csv(tmp_path / "run" / "trajectory.csv")
+    changed = log[(log.edge == "BC") & (log.lane == 1)].iloc[0]
+    # the first row on the target lane: behind the last car beside it, at a safe gap
+    assert changed.leader_id == f"beside{first + 2}" and changed.leader_gap_m > 2.5
+    assert (log.edge == "CD").any()

@@ -326,6 +326,20 @@ def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
     return np.column_stack([np.interp(t, s, pts[:, 0]), np.interp(t, s, pts[:, 1])])
 
 
+def _change_span(length: float) -> tuple[float, float]:
+    """(start from the edge's start, length) [m] of the centre-line's lane change on an edge
+    whose lanes are ``length`` m long: up to LANE_CHANGE_LENGTH, centred on the edge."""
+    change = min(LANE_CHANGE_LENGTH, 0.8 * length)
+    return 0.5 * (length - change), change
+
+
+def planned_change_start(net, edge: str, lanes: tuple[int, int]) -> float:
+    """Where [m from the start of ``edge``] the centre-line's change between its ``lanes``
+    (entry, exit) begins (``_lane_change``)."""
+    shapes = [np.asarray(net.getEdge(edge).getLane(i).getShape(), dtype=float) for i in lanes]
+    return _change_span(min(float(np.hypot(*np.diff(s, axis=0).T).sum()) for s in shapes))[0]
+
+
 def _lane_change(from_shape, to_shape, spacing: float) -> np.ndarray:
     """Points along an edge moving from one lane to a parallel one (cosine blend)."""
     a = _resample(from_shape, spacing)
@@ -334,8 +348,7 @@ def _lane_change(from_shape, to_shape, spacing: float) -> np.ndarray:
     a, b = _resample(a, spacing * (len(a) - 1) / max(n - 1, 1))[:n], b[:n]
     a = a[:n]
     length = spacing * (n - 1)
-    change = min(LANE_CHANGE_LENGTH, 0.8 * length)
-    start = 0.5 * (length - change)
+    start, change = _change_span(length)
     s = np.linspace(0.0, length, n)
     w = np.clip((s - start) / max(change, 1e-9), 0.0, 1.0)
     w = 0.5 - 0.5 * np.cos(np.pi * w)
