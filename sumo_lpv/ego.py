@@ -289,8 +289,8 @@ class EgoDriver(Ego):
         if self.junctions is not None:
             stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
         if self.lanes is not None:  # where it waits for a planned lane change's gap
-            stop = min(stop, self.lanes.wait_at(self.path, self.s, self.planner_config.horizon)
-                       + self.front)
+            stop = min(stop, self.front + self.lanes.wait_at(
+                self.path, self.s, self.planner_config.horizon, sur.edge, sur.lane_index))
         return traffic._replace(
             yield_distance=stop - front + self.planner_config.stop_line_margin)
 

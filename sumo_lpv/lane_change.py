@@ -331,11 +331,16 @@ class LanePlan:
         return next((c for c in self._changes_of(path) if self.route[c.k] == edge
                      and c.lane == lane and s <= c.wait_at + HOLD_MARGIN), None)
 
-    def wait_at(self, path: ReferencePath, s: float, horizon: float) -> float:
-        """Arc length [m] of ``path`` that the ego's CoG (now at ``s``) may not pass before
-        the next planned change within ``horizon`` m is made (inf: none)."""
+    def wait_at(self, path: ReferencePath, s: float, horizon: float, edge: str,
+                lane: int) -> float:
+        """Arc length [m] of ``path`` that the ego's CoG (now at ``s``; SUMO has it on
+        ``lane`` of ``edge``) may not pass before the next planned change within
+        ``horizon`` m is made (inf: none). Not for a change on the edge SUMO has it on but
+        not on the lane the change starts from: out of a rounded corner, SUMO may map the
+        car onto the target lane at once (barcelona_grid, density 120, seed 5, R5w6 ->
+        Dne10: it waited there for ever)."""
         for c in self._changes_of(path):
-            if c.wait_at + HOLD_MARGIN < s:
+            if c.wait_at + HOLD_MARGIN < s or (self.route[c.k] == edge and lane != c.lane):
                 continue
             return c.wait_at if c.wait_at - s <= horizon else math.inf
         return math.inf
