@@ -224,3 +224,17 @@ def turn_lane_beside_bus_lane(folder: Path) -> Path:
              '<edge id="CE" from="C" to="E" numLanes="1" speed="13.89"/>')
     return _netconvert(folder, "turn_lane_beside_bus_lane", nodes, edges,
                        "--no-turnarounds", "true")
+
+
+def left_turn_after_chamfer(folder: Path) -> Path:
+    """Three-lane roads A->B->C (150 m each) and C->X (16 m, as a city grid's chamfer edge);
+    at X a one-lane road left to D (the turn only from lane 2) and a two-lane one straight
+    on to E."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 150, 0), ("C", 300, 0), ("X", 316, 0),
+                       ("D", 316, 150), ("E", 500, 0)))
+    edges = "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"/>'
+                      for a, b, n in (("A", "B", 3), ("B", "C", 3), ("C", "X", 3),
+                                      ("X", "D", 1), ("X", "E", 2)))
+    return _netconvert(folder, "left_turn_after_chamfer", nodes, edges,
+                       "--no-turnarounds", "true")

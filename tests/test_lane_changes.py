@@ -17,6 +17,7 @@ from sumo_lpv.lane_change import (
     DETOUR_DWELL,
     DWELL,
     FULL_ROOM,
+    SAME_PLAN,
     SWING_OUT_ROOM,
     LaneChooser,
     Own,
@@ -26,7 +27,7 @@ from sumo_lpv.lane_change import (
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import LaneVehicle, NeighbourLane
-from sumo_lpv.sumo.network import Centerline
+from sumo_lpv.sumo.network import Centerline, choose_lanes, read_net, through_lanes
 
 LANE_WIDTH = 3.2  # m
 
@@ -324,3 +325,15 @@ def test_a_planned_change_with_cars_alongside_on_the_target_lane_is_made_behind_
     # the first row on the target lane: behind the last car beside it, at a safe gap
     assert changed.leader_id == f"beside{first + 2}" and changed.leader_gap_m > 2.5
     assert (log.edge == "CD").any()
+
+
+def test_the_lane_plan_changes_one_lane_per_edge_on_edges_long_enough_to_wait_on(tmp_path):
+    """Two changes needed for the left turn at X, the last edge 12 m long: one on each
+    150 m edge, none on the short one (staying as long as possible, both came on it)."""
+    import sumo_networks
+
+    net = read_net(sumo_networks.left_turn_after_chamfer(tmp_path / "net"))
+    route = ["AB", "BC", "CX", "XD"]
+    assert choose_lanes(net, route, first_lane=0) == [(0, 1), (1, 2), (2, 2), (0, 0)]
+    # as many changes as before: the speed changes' bookkeeping (``SAME_PLAN``) holds
+    assert through_lanes(net, route) == pytest.approx({1: 1.0, 2: 0.0}, abs=SAME_PLAN / 5)

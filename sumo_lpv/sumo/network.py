@@ -32,6 +32,11 @@ from sumo_lpv.errors import NetworkError, RouteError
 
 LANE_CHANGE_LENGTH = 40.0  # m
 SHARED_LANE_COST = 0.6  # lane changes, per edge on a lane shared with oncoming traffic
+# lane changes, per lane moved across on an edge shorter than CHANGE_ROOM, or beyond the
+# first on one edge: a tie-breaker (below ``lane_change.SAME_PLAN``) that puts the plan's
+# changes one lane per edge onto edges long enough to wait on for a gap
+POOR_CHANGE_COST = 0.05
+CHANGE_ROOM = 40.0  # m (``lane_change``: shorter edges keep the centre-line's fixed move)
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 ROOM_REACH = 4.0  # m: the road's width beside the centre-line is looked for this far
 # m: the lanes' ground is closed (widened, then narrowed) by this much, which fills the
@@ -184,10 +189,17 @@ class _LaneCosts:
     leave: list[list[float]]  # changes still needed leaving edge k by lane i
     shared: list[int]  # per edge, the lane shared with oncoming traffic (-1: none)
     last: int  # the lane the last edge is left by
+    short: list[bool]  # per edge, shorter than CHANGE_ROOM
 
     def cost(self, k: int, i: int) -> float:
         """Of driving edge ``k`` on lane ``i``, in lane changes (a shared lane costs)."""
         return SHARED_LANE_COST if i == self.shared[k] else 0.0
+
+    def move(self, k: int, j: int, i: int) -> float:
+        """Of moving from lane ``j`` to lane ``i`` on edge ``k``, in lane changes (a poor
+        place costs POOR_CHANGE_COST more per lane: see there)."""
+        n = abs(j - i)
+        return n + POOR_CHANGE_COST * (n if self.short[k] else max(n - 1, 0))
 
 
 def _lane_costs(net, edges: list[str], vclass: str) -> _LaneCosts:
@@ -203,11 +215,12 @@ def _lane_costs(net, edges: list[str], vclass: str) -> _LaneCosts:
     links = [_lane_links(net, edges[k], edges[k + 1], usable[k], usable[k + 1], vclass)
              for k in range(n - 1)]
     dp = _LaneCosts(usable, links, enter, leave,
-                    [shared_lane(net.getEdge(e)) for e in edges], last)
+                    [shared_lane(net.getEdge(e)) for e in edges], last,
+                    [net.getEdge(e).getLength() < CHANGE_ROOM for e in edges])
 
     def fill_enter(k: int) -> None:
         for j in usable[k]:
-            enter[k][j] = dp.cost(k, j) + min(abs(j - i) + dp.cost(k, i) + leave[k][i]
+            enter[k][j] = dp.cost(k, j) + min(dp.move(k, j, i) + dp.cost(k, i) + leave[k][i]
                                               for i in usable[k])
 
     fill_enter(n - 1)
@@ -222,7 +235,13 @@ def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
                  first_lane: int | None = None) -> list[tuple[int, int]]:
     """Per edge, (entry lane, lane to leave by), minimising the lane changes (backwards DP)
     over the lanes and connections ``vclass`` may use; a lane shared with oncoming traffic
-    costs SHARED_LANE_COST per edge, so the plan keeps off it until a turn needs it.
+    costs SHARED_LANE_COST per edge, so the plan keeps off it until a turn needs it; a
+    change on an edge shorter than CHANGE_ROOM, or across more than one lane on one edge,
+    costs POOR_CHANGE_COST more per lane, so among plans with as many changes the plan
+    changes one lane per edge on edges long enough to wait on for a gap (the ego makes such
+    changes where the gaps allow, ``lane_change``; on the 16 m chamfer edges of a city
+    grid it could not). Ties are broken by staying: a change comes on the last such edge
+    before it is needed, not blocks ahead, in the turning traffic's lane.
     ``first_lane``: the lane the first edge is entered by (default: the best one).
 
     The last edge is left by its rightmost-but-one allowed lane when it has several (a lane
@@ -234,7 +253,7 @@ def choose_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
     entry = first_lane if first_lane is not None else min(
         usable[0], key=lambda j: (enter[0][j], abs(j - dp.last)))
     for k in range(len(edges)):
-        exit_lane = min(usable[k], key=lambda i: (abs(entry - i) + dp.cost(k, i)
+        exit_lane = min(usable[k], key=lambda i: (dp.move(k, entry, i) + dp.cost(k, i)
                                                   + leave[k][i], abs(entry - i)))
         chosen.append((entry, exit_lane))
         if k + 1 < len(edges):
@@ -250,7 +269,7 @@ def through_lanes(net, edges: list[str], vclass: str = DEFAULT_VCLASS) -> dict[i
     dp = _lane_costs(net, edges, vclass)
 
     def plan(i: int, e: int) -> float:  # changes from lane i of edges[0], left by lane e
-        return abs(i - e) + dp.cost(0, e) + dp.leave[0][e]
+        return dp.move(0, i, e) + dp.cost(0, e) + dp.leave[0][e]
 
     return {i: plan(i, i) for i in dp.usable[0]
             if plan(i, i) < float("inf") and plan(i, i) <= min(plan(i, e) for e in dp.usable[0])}
