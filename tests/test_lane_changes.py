@@ -337,3 +337,32 @@ def test_the_lane_plan_changes_one_lane_per_edge_on_edges_long_enough_to_wait_on
     assert choose_lanes(net, route, first_lane=0) == [(0, 1), (1, 2), (2, 2), (0, 0)]
     # as many changes as before: the speed changes' bookkeeping (``SAME_PLAN``) holds
     assert through_lanes(net, route) == pytest.approx({1: 1.0, 2: 0.0}, abs=SAME_PLAN / 5)
+
+
+def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_first_lane(
+        tmp_path):
+    """On turn_lane_beside_bus_lane the plan's change 0 -> 1 lies on BC: the ego, still on
+    AB, sees where to wait (on BC, before the path leaves lane 0); on BC_0 the change is
+    pending; once SUMO has it on BC_1, neither (the fixed move is driven on)."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import path_shaping, reference_path
+    from sumo_lpv.lane_change import HOLD_MARGIN, LanePlan
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.turn_lane_beside_bus_lane(tmp_path / "net"))
+    route = ["AB", "BC", "CD"]
+    params, planner = VehicleParams(), PlannerConfig()
+    path = reference_path(net, route, params, planner)
+    plan = LanePlan(net, route, "passenger", *path_shaping(params, planner))
+    s_bc = next(s for s in np.arange(0.0, path.length, 0.25) if path.label(s)[0] == "BC")
+    wait = plan.wait_at(path, 100.0, 100.0, "AB", 0)
+    assert s_bc + 4.0 <= wait <= s_bc + 15.0  # a few metres into BC
+    y = path.path.at(wait + HOLD_MARGIN)[1]
+    lane0 = np.asarray(net.getEdge("BC").getLane(0).getShape())
+    assert abs(y - lane0[0, 1]) < 0.05  # the path is still on lane 0 there
+    assert plan.wait_at(path, 20.0, 50.0, "AB", 0) == math.inf  # beyond the horizon
+    assert plan.pending(path, "BC", 0, wait - 1.0) is not None
+    assert plan.pending(path, "BC", 1, wait - 1.0) is None
+    assert plan.wait_at(path, wait - 1.0, 100.0, "BC", 1) == math.inf
