@@ -316,6 +316,9 @@ class LanePlan:
         self._waits = planned is not None and slow_lane(own)
         if planned is not None:
             beside = next((n for n in lanes if n.lane_index == planned.target), None)
+            if lane == planned.target:  # SUMO has it there already: its leader is that one
+                beside = NeighbourLane(0, lane, own.leader_gap, own.leader_speed, math.inf,
+                                       0.0)
             if beside is None or not gaps_allow(own, beside, change_length(own.speed)):
                 return None
             self.planned_changes += 1
@@ -327,20 +330,22 @@ class LanePlan:
                 s: float) -> PlannedChange | None:
         """The planned change the ego (at arc length ``s`` [m] of ``path``, on ``lane`` of
         ``edge``) is to make tactically now or wait for (None: none, or its fixed move is
-        being driven)."""
+        being driven). Also where SUMO has it on the target lane already: out of a rounded
+        corner, the path may run between the lanes (barcelona_grid, density 120, seeds 2
+        and 5, R5w6 -> Dne10); taken as done there, the wait was given up, SUMO mapped the
+        car back onto its first lane, and the fixed move was driven (seed 2: TTC 0.82 s)."""
         return next((c for c in self._changes_of(path) if self.route[c.k] == edge
-                     and c.lane == lane and s <= c.wait_at + HOLD_MARGIN), None)
+                     and lane in (c.lane, c.target) and s <= c.wait_at + HOLD_MARGIN), None)
 
     def wait_at(self, path: ReferencePath, s: float, horizon: float, edge: str,
                 lane: int) -> float:
         """Arc length [m] of ``path`` that the ego's CoG (now at ``s``; SUMO has it on
         ``lane`` of ``edge``) may not pass before the next planned change within
-        ``horizon`` m is made (inf: none). Not for a change on the edge SUMO has it on but
-        not on the lane the change starts from: out of a rounded corner, SUMO may map the
-        car onto the target lane at once (barcelona_grid, density 120, seed 5, R5w6 ->
-        Dne10: it waited there for ever)."""
+        ``horizon`` m is made (inf: none; also on the change's edge on a lane of neither
+        end of the change)."""
         for c in self._changes_of(path):
-            if c.wait_at + HOLD_MARGIN < s or (self.route[c.k] == edge and lane != c.lane):
+            if c.wait_at + HOLD_MARGIN < s or (self.route[c.k] == edge
+                                               and lane not in (c.lane, c.target)):
                 continue
             return c.wait_at if c.wait_at - s <= horizon else math.inf
         return math.inf

@@ -343,7 +343,8 @@ def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_firs
         tmp_path):
     """On turn_lane_beside_bus_lane the plan's change 0 -> 1 lies on BC: the ego, still on
     AB, sees where to wait (on BC, before the path leaves lane 0); on BC_0 the change is
-    pending; once SUMO has it on BC_1, neither (the fixed move is driven on)."""
+    pending, also where SUMO maps it onto BC_1 before it changed; past the place, neither
+    (the fixed move is driven on)."""
     import sumo_networks
 
     from sumo_lpv.config import PlannerConfig
@@ -364,5 +365,8 @@ def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_firs
     assert abs(y - lane0[0, 1]) < 0.05  # the path is still on lane 0 there
     assert plan.wait_at(path, 20.0, 50.0, "AB", 0) == math.inf  # beyond the horizon
     assert plan.pending(path, "BC", 0, wait - 1.0) is not None
-    assert plan.pending(path, "BC", 1, wait - 1.0) is None
-    assert plan.wait_at(path, wait - 1.0, 100.0, "BC", 1) == math.inf
+    assert plan.pending(path, "BC", 1, wait - 1.0) is not None
+    assert plan.wait_at(path, wait - 1.0, 100.0, "BC", 1) == wait
+    past = wait + 2.0 * HOLD_MARGIN
+    assert plan.pending(path, "BC", 0, past) is None
+    assert plan.wait_at(path, past, 100.0, "BC", 0) == math.inf
