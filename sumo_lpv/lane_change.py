@@ -284,7 +284,6 @@ class LanePlan:
         self.net, self.route, self.vclass = net, route, vclass
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
-        self.planned_changes = 0  # planned changes made tactically
         self._k = 0  # index in ``route`` of the edge the ego was last on
         self._on: tuple[str, int] = ("", -1)  # (edge, lane) of the last decision
         self._waits = False  # at the last decision, for a planned change behind a slow leader
@@ -321,7 +320,6 @@ class LanePlan:
                                        0.0)
             if beside is None or not gaps_allow(own, beside, change_length(own.speed)):
                 return None
-            self.planned_changes += 1
             return self._changed(path, s, k, planned.target, own.speed)
         target = self.chooser.choose(now, own, lanes, self._through[k], lane, full)
         return None if target is None else self._changed(path, s, k, target, own.speed)
@@ -374,6 +372,8 @@ class LanePlan:
 
     def _tactical_changes(self, stretches: dict[int, tuple[float, float]]
                           ) -> list[PlannedChange]:
+        """The single-lane changes of the plan with room to wait before them (module doc),
+        ``stretches``: where the path runs on each route edge."""
         found = []
         for k, lanes in enumerate(self._plan, start=self._plan_from):
             if abs(lanes[0] - lanes[1]) != 1 or k not in stretches or (
@@ -412,7 +412,6 @@ class LanePlan:
             self._k = self.route.index(edge, self._k)
             return self._k
         return None
-
 
 
 def _stretches(path: ReferencePath, route: list[str],
