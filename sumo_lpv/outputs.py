@@ -13,6 +13,7 @@ import tomli_w
 
 from sumo_lpv.columns import LOG_COLUMNS, TRAJECTORY_COLUMNS
 from sumo_lpv.errors import DataFileError
+from sumo_lpv.interrupts import interrupts_deferred
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -37,9 +38,12 @@ class TrajectoryWriter:
             self.flush()
 
     def flush(self) -> None:
-        self._file.write("".join(_line(row) for row in self._pending))
-        self._pending.clear()
-        self._file.flush()
+        """Write the pending rows; a signal meanwhile is raised once they are written and no
+        longer pending (else close() would write them again)."""
+        with interrupts_deferred():
+            self._file.write("".join(_line(row) for row in self._pending))
+            self._pending.clear()
+            self._file.flush()
 
     def close(self) -> None:
         if not self._file.closed:

@@ -34,6 +34,7 @@ from sumo_lpv.ego import (
 )
 from sumo_lpv.errors import RouteError, SimulationError, one_line
 from sumo_lpv.fleet import TRIPINFO, Fleet, fleet_summary
+from sumo_lpv.interrupts import interrupts_deferred
 from sumo_lpv.lane_change import LanePlan
 from sumo_lpv.lpv.design import load_design
 from sumo_lpv.outputs import TrajectoryWriter, write_json, write_toml
@@ -179,10 +180,11 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
             raise SimulationError(f"SUMO: {books.error}") from None
         raise
     finally:
-        summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
-        summary.update(fleet_summary(session.fleet if session is not None else None, out_dir,
-                                     scenario.ego.vehicle_id))
-        write_json(out_dir / "summary.json", summary)
+        with interrupts_deferred():  # a second signal does not cost the summary
+            summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
+            summary.update(fleet_summary(session.fleet if session is not None else None,
+                                         out_dir, scenario.ego.vehicle_id))
+            write_json(out_dir / "summary.json", summary)
     if scenario.output.plots and books.log:
         from sumo_lpv.plots import plot_run
 

@@ -50,8 +50,9 @@ def shipped_design() -> Design:
 
 @pytest.fixture
 def own_signals():
-    """main() installs SIGTERM / SIGHUP handlers: give pytest its own back afterwards."""
-    saved = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
+    """main() installs SIGINT / SIGTERM / SIGHUP handlers: give pytest its own back
+    afterwards."""
+    saved = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     yield
     for s, handler in saved.items():
         signal.signal(s, handler)

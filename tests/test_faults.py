@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -18,7 +19,8 @@ import pytest
 from sumo_lpv.batch.runner import run_study
 from sumo_lpv.batch.study import load_study
 from sumo_lpv.cli import main
-from sumo_lpv.outputs import TRAJECTORY_COLUMNS
+from sumo_lpv.interrupts import Interrupted, interrupt_on_termination
+from sumo_lpv.outputs import FLUSH_EVERY, NUMERIC_COLUMNS, TRAJECTORY_COLUMNS, TrajectoryWriter
 
 QUIET = ("--quiet", "--no-plots")
 
@@ -61,6 +63,42 @@ def test_a_signal_ends_a_run_like_ctrl_c(signal_number, networks, tmp_path):
     assert len(rows) > 100 and all(len(r) == len(TRAJECTORY_COLUMNS) for r in rows)
     times = [float(r[0]) for r in rows[1:]]
     assert times == sorted(times) and times[-1] <= summary["sim_time_s"]
+
+
+class _SignalAfterWrite:
+    """A trajectory file that sends this process ``signal_number`` just after one write."""
+
+    def __init__(self, file, signal_number: int) -> None:
+        self._file, self._signal_number = file, signal_number
+
+    def write(self, text: str) -> int:
+        written = self._file.write(text)
+        signal_number, self._signal_number = self._signal_number, 0
+        if signal_number:
+            os.kill(os.getpid(), signal_number)
+        return written
+
+    def __getattr__(self, name: str):
+        return getattr(self._file, name)
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGHUP"), reason="POSIX signals")
+def test_a_signal_while_rows_are_written_writes_them_once(tmp_path, own_signals):
+    """A signal arriving after a block of rows is written but before it is taken off the
+    pending list (CI, issue 11's closing run: 50 rows twice) ends the run with each row once."""
+    interrupt_on_termination()
+    path = tmp_path / "trajectory.csv"
+    writer = TrajectoryWriter(path)
+    writer._file = _SignalAfterWrite(writer._file, signal.SIGTERM)
+    numbers, context = (0.0,) * (NUMERIC_COLUMNS - 1), ("AB", 0, "", 0.0, "G")
+    with pytest.raises(Interrupted) as raised:
+        for k in range(1, 2 * FLUSH_EVERY):
+            writer.write((k / 10, *numbers, *context))
+    writer.close()
+    assert raised.value.signal_number == signal.SIGTERM
+    with open(path, newline="") as f:
+        times = [float(r[0]) for r in list(csv.reader(f))[1:]]
+    assert times == [k / 10 for k in range(1, FLUSH_EVERY + 1)]
 
 
 def test_a_run_failing_into_a_finished_folder_says_failed(networks, tmp_path, capfd,
