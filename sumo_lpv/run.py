@@ -213,27 +213,41 @@ def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str], ReferencePath]:
     """The network (sumolib), the ego's route for its vehicle class and the path it can
     drive there (a random route only among drivable ones); RouteError, NetworkError or
     ConfigError (too much traffic) before anything is written."""
-    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.sumo.net_file import read_net_file
     from sumo_lpv.sumo.traffic import check_traffic_size
 
-    net = read_net(scenario.network)
+    graph = read_net_file(scenario.network)
     params = load_design().settings.vehicle
     vclass = scenario.ego.vclass
-    paths: dict[tuple[str, ...], ReferencePath] = {}  # built while choosing, kept
+    built: dict[tuple[str, ...], tuple[Any, ReferencePath]] = {}  # while choosing, kept
+
+    def net_and_path(edges: list[str]) -> tuple[Any, ReferencePath]:
+        if tuple(edges) not in built:
+            net = _network_for(scenario, graph, edges)
+            built[tuple(edges)] = net, reference_path(net, edges, params, scenario.planner,
+                                                      vclass)
+        return built[tuple(edges)]
 
     def drivable(edges: list[str]) -> bool:
         try:
-            paths[tuple(edges)] = reference_path(net, edges, params, scenario.planner, vclass)
+            net_and_path(edges)
         except RouteError:
             return False
         return True
 
-    route = resolve_route(scenario, net, drivable)
-    path = paths.get(tuple(route)) or reference_path(net, route, params, scenario.planner,
-                                                     vclass)
+    route = resolve_route(scenario, graph, drivable)
+    net, path = net_and_path(route)
     if scenario.sumocfg is None:
         check_traffic_size(scenario.network, scenario.density, scenario.duration)
     return net, route, path
+
+
+def _network_for(scenario: Scenario, graph, route: list[str]) -> Any:
+    """The sumolib network a run on ``route`` works with: the route's neighbourhood
+    (``net_file``), or the whole network where a fleet drives all over it."""
+    from sumo_lpv.sumo.network import read_net
+
+    return read_net(scenario.network) if scenario.fleet.enabled else graph.neighbourhood(route)
 
 
 def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net: Any,

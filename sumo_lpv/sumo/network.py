@@ -46,19 +46,26 @@ ROOM_CLOSING = 0.25
 
 @cache
 def read_net(path: Path):
-    """The network with internal lanes (cached per path); NetworkError when unreadable."""
+    """The whole network with internal lanes (cached per path); NetworkError when unreadable.
+    A run of one ego reads only its route's neighbourhood (``net_file``)."""
+    net = parse_net(path, path)
+    if not net.getEdges(withInternal=False):
+        raise NetworkError(f"{path}: key 'network': the network has no edges")
+    return net
+
+
+def parse_net(path: Path, named: Path):
+    """sumolib's network of the file ``path`` with internal lanes; NetworkError naming the
+    user's file ``named`` when it cannot be read."""
     import xml.sax
 
     import sumolib
 
     try:
-        net = sumolib.net.readNet(str(path), withInternal=True)
+        return sumolib.net.readNet(str(path), withInternal=True)
     except (OSError, xml.sax.SAXException, ValueError, KeyError, IndexError) as exc:
-        raise NetworkError(f"{path}: key 'network': cannot read the SUMO network "
+        raise NetworkError(f"{named}: key 'network': cannot read the SUMO network "
                            f"({type(exc).__name__}: {str(exc).splitlines()[0][:120]})") from None
-    if not net.getEdges(withInternal=False):
-        raise NetworkError(f"{path}: key 'network': the network has no edges")
-    return net
 
 
 @dataclass(frozen=True)

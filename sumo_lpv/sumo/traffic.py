@@ -16,10 +16,9 @@ MAX_VEHICLES = 250_000  # one run's random trips at most (~50 MB of routes); the
 
 def expected_vehicles(net: Path, density: float, end: float) -> float:
     """Vehicles randomTrips inserts: ``density`` per hour per km of lane, over ``end`` s."""
-    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.sumo.net_file import read_net_file
 
-    lanes_km = sum(lane.getLength() for edge in read_net(net).getEdges(withInternal=False)
-                   for lane in edge.getLanes()) / 1000.0
+    lanes_km = read_net_file(net).lane_length() / 1000.0
     return density * lanes_km * end / 3600.0
 
 

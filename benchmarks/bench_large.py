@@ -1,0 +1,104 @@
+"""A large city: time to the first step and peak memory of a run of one LPV ego against
+SUMO's own load of the same network: ``python benchmarks/bench_large.py [--grid N]
+[--density D] [--repeats K]``.
+
+The network is built here, in a temporary folder: ``netgenerate --grid`` with N x N
+junctions, 100 m apart (default 88: 30 624 normal edges, 182 680 with the internal ones,
+83 MB of XML). Each measurement is a fresh child process (spawned; libsumo holds one
+simulation per process), with Python and libsumo imported before the clock starts:
+
+- SUMO's own load: ``libsumo.start`` with the network alone, and one step;
+- sumo-lpv: ``run.execute`` on the network (a random route by the seed, no background
+  traffic unless ``--density``, no plots), from the call until its first SUMO step (the
+  progress callback, which then ends the run).
+
+Peak memory is the child's maximum resident set size (getrusage). The kinds alternate;
+the best of ``--repeats`` wall times and the largest peak are reported, with their ratios
+(targets, issue 15: both <= 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import resource
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_run import child
+from machine import describe
+
+
+class _FirstStepError(Exception):
+    """Not an error: ends the sumo-lpv run at its first step."""
+
+
+def _peak_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # Linux: kB
+
+
+def sumo_load(net: str, queue) -> None:
+    import libsumo
+
+    start = time.perf_counter()
+    libsumo.start(["sumo", "-n", net, "--no-step-log", "true", "--no-warnings", "true"])
+    libsumo.simulationStep()
+    queue.put({"wall": time.perf_counter() - start, "peak": _peak_mb()})
+    libsumo.close()
+
+
+def lpv_load(net: str, density: float, out: str, queue) -> None:
+    import libsumo  # noqa: F401 (imported before the clock, as in sumo_load)
+
+    from sumo_lpv.config import load_scenario
+    from sumo_lpv.run import execute
+
+    start = time.perf_counter()
+    first: dict = {}
+
+    def progress(_sim_time: float, _total: float) -> None:
+        first.update(wall=time.perf_counter() - start, peak=_peak_mb())
+        raise _FirstStepError
+
+    scenario = load_scenario(Path(net), {"duration": 60.0, "density": density, "seed": 1,
+                                         "output": {"plots": False}})
+    with contextlib.suppress(_FirstStepError):
+        execute(scenario, Path(out), progress=progress)
+    queue.put(first)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--grid", type=int, default=88, help="junctions per side")
+    parser.add_argument("--density", type=float, default=0.0,
+                        help="background vehicles / h / km of lane (default none)")
+    parser.add_argument("--repeats", type=int, default=1)
+    args = parser.parse_args()
+    from sumo_lpv.sumo import binaries
+
+    print(f"machine: {describe()}")
+    with tempfile.TemporaryDirectory() as tmp:
+        net = str(Path(tmp) / "large_grid.net.xml")
+        binaries.run("netgenerate", "--grid", "--grid.number", str(args.grid),
+                     "--grid.length", "100", "-o", net)
+        size_mb = Path(net).stat().st_size / 1e6
+        sumo, lpv = [], []
+        for k in range(args.repeats):
+            sumo.append(child(sumo_load, net))
+            lpv.append(child(lpv_load, net, args.density, str(Path(tmp) / f"run{k}")))
+    wall_s, wall_l = min(r["wall"] for r in sumo), min(r["wall"] for r in lpv)
+    peak_s, peak_l = max(r["peak"] for r in sumo), max(r["peak"] for r in lpv)
+    print(f"netgenerate --grid {args.grid} x {args.grid} ({size_mb:.0f} MB), density "
+          f"{args.density:g}, best of {args.repeats}")
+    print(f"{'':24} {'to first step s':>15} {'peak MB':>8}")
+    print(f"{'SUMO alone':24} {wall_s:15.1f} {peak_s:8.0f}")
+    print(f"{'sumo-lpv run, one ego':24} {wall_l:15.1f} {peak_l:8.0f}")
+    print(f"{'ratio (target <= 2)':24} {wall_l / wall_s:15.2f} {peak_l / peak_s:8.2f}")
+
+
+if __name__ == "__main__":
+    main()
