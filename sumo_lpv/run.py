@@ -210,9 +210,10 @@ def _simulate(session: _Session, books: _Books,
 
 
 def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str], ReferencePath]:
-    """The network (sumolib), the ego's route for its vehicle class and the path it can
-    drive there (a random route only among drivable ones); RouteError, NetworkError or
-    ConfigError (too much traffic) before anything is written."""
+    """The sumolib network the run works with (``_network_for``), the ego's route for its
+    vehicle class and the path it can drive there (a random route only among drivable
+    ones); RouteError, NetworkError or ConfigError (too much traffic) before anything is
+    written."""
     from sumo_lpv.sumo.net_file import read_net_file
     from sumo_lpv.sumo.traffic import check_traffic_size
 

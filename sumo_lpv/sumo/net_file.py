@@ -2,10 +2,11 @@
 route's neighbourhood cut out of it.
 
 sumolib builds Python objects for every lane shape, junction and connection of a network: on
-a 30 000-edge city that is ~40 s and ~0.9 GB (``benchmarks/bench_fleet.py --large``), more
-than SUMO's own load of it. A run of one ego needs the whole network only to choose its
-route; for everything else (the path, lane plan, junction conflicts, placement) it needs
-the few junctions the route passes. So the file is parsed once with expat, keeping only
+a 30 000-edge grid (``benchmarks/bench_large.py``) that is ~40 s and ~0.9 GB, more than
+SUMO's own load of it (~23 s); this module's pass ~10 s and ~0.35 GB, the file's bytes
+included. A run of one ego needs the whole network only to choose its route; for everything
+else (the path, lane plan, junction conflicts, placement) it needs the few junctions the
+route passes. So the file is parsed once with expat, keeping only
 
 - the routing graph: normal edges with their lanes' lengths and vehicle classes, and the
   connections between normal edges (``RoutingGraph``: the part of sumolib's API that
@@ -13,8 +14,9 @@ the few junctions the route passes. So the file is parsed once with expat, keepi
 - where each top-level element (edge, junction, connection, ...) lies in the file's bytes;
 
 and ``RoutingGraph.neighbourhood(route)`` writes the route's junctions, the junctions next to
-them and everything between into a small ``.net.xml`` that sumolib reads in a fraction of a
-second. Which elements it holds and why is in ``_neighbourhood_ids``.
+them and everything between into a small ``.net.xml`` that sumolib reads in about a second
+(780 of the grid's 30 624 edges for a 54-edge route). Which elements it holds and why is in
+``_neighbourhood_ids``.
 """
 
 from __future__ import annotations
