@@ -161,6 +161,7 @@ class Fleet:
     def _update_members(self, sim_time: float, dt: float) -> None:
         if self.sumo is None:
             self.sumo = FleetSumo(self.backend)
+            self.backend.index_lanes()
             inserted = self.sumo.present()
         else:
             inserted = self.sumo.departed()

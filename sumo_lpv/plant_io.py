@@ -65,7 +65,7 @@ class PlantIO(NamedTuple):
     measured: np.ndarray  # (5,) room for a measurement
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sense(io, x):
     """The state a controller sees of the plant state array ``x`` (6,)."""
     if not io.noisy:
@@ -75,7 +75,7 @@ def sense(io, x):
     return estimate(io.kalman)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apply_commands(io, force, steer, plant):
     """The (force [N], steer [rad]) acting on the plant (``PlantConstants``) this sample."""
     force, steer = saturate(force, steer, plant)

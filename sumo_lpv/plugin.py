@@ -56,6 +56,7 @@ class AttachedEgo:
 
     def step(self) -> StepRecord:
         """Call once after every ``simulationStep()``."""
+        self.backend.refresh()
         self.last = self.driver.step(self.backend.time(), self.backend.step_length())
         return self.last
 

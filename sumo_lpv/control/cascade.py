@@ -49,7 +49,7 @@ MEMORY = ("inner calls", "K_C x_C v [m/s]", "K_C x_C omega [rad/s]", "theta_e [r
           "last reference yaw rate [rad/s]")
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _learn_slip_gradient(parts, state, ref):
     """One sample of the least-squares fit of the rear tyre slip s_R = b omega / v - alpha
     to its steady state c a_R: memory[6] and memory[7] low-pass s_R a_R and a_R^2.
@@ -71,7 +71,7 @@ def _learn_slip_gradient(parts, state, ref):
     m[7] += blend * (accel * accel - m[7])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slip_gradient(parts):
     """The plant's c [s^2/m] in alpha_ss = kappa (b - c v^2) as fitted so far: the
     model's M a / (L Cx) until cornering has shown another (``_learn_slip_gradient``)."""
@@ -80,7 +80,7 @@ def slip_gradient(parts):
     return (m[6] + parts.slip.c * prior) / (m[7] + prior)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _excess_slip(parts, ref):
     """Sideslip [rad] the plant has beyond the reference's: kappa (c - c_plant) v^2 on the
     reference's speed and the lagged curvature its sideslip is built on."""
@@ -89,7 +89,7 @@ def _excess_slip(parts, ref):
     return min(max(excess, -MAX_EXCESS_SLIP), MAX_EXCESS_SLIP)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _outer(parts, state, ref):
     """Kinematic feedback towards the reference yaw less the plant's excess sideslip."""
     m = parts.memory
@@ -105,7 +105,7 @@ def _outer(parts, state, ref):
     m[9] += parts.smooth_blend * (m[2] - m[9])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cascade_step(parts, state, ref):
     """One inner sample of the cascade at the plant ``state`` towards the ``ReferencePoint``
     ``ref``; returns (force [N], steer [rad]). The outer loop runs every ``outer_every``."""

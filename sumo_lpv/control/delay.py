@@ -29,7 +29,7 @@ class DelayPredictor(NamedTuple):
     x: np.ndarray  # (6,) room for the prediction
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def predict(pred, state):
     """``state`` advanced over the longer delay with the commands in flight."""
     horizon = max(pred.n_force, pred.n_steer)
@@ -45,7 +45,7 @@ def predict(pred, state):
     return VehicleState(x[0], x[1], x[2], x[3], x[4], x[5])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def record(pred, force, steer):
     """Remember the commands just sent."""
     horizon = max(pred.n_force, pred.n_steer)

@@ -58,14 +58,14 @@ class DynamicGains(NamedTuple):
     work: np.ndarray  # (12,) room for the interpolated gain
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _resistance(g, v):
     """F_df(v) [N] of the model (as ``VehicleParams.resistance``)."""
     v = max(v, 0.0)
     return g.drag_factor * v * v + g.friction_force * min(1.0, v / g.friction_fade_speed)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def low_speed_force(g, v_ref):
     """Force [N] the linear model misses below v_min: F_df(v_ref) - F_df(v_min) v_ref / v_min."""
     if not g.low_speed or v_ref >= g.v_min:
@@ -73,7 +73,7 @@ def low_speed_force(g, v_ref):
     return _resistance(g, v_ref) - _resistance(g, g.v_min) * max(v_ref, 0.0) / g.v_min
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dynamic_step(g, state, v_ref, omega_ref, accel_ref, hold):
     """Advance ``g.memory`` one sample; return the (force [N], steer [rad]) to apply."""
     force0, steer0, integral = g.memory[0], g.memory[1], g.memory[2]

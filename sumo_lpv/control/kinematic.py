@@ -22,7 +22,7 @@ class KinematicGains(NamedTuple):
     work: np.ndarray  # (6,) room for the interpolated gain
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kinematic_feedback(g, state, x_ref, y_ref, yaw_ref, v_ref):
     """((K_C x_C)[0] [m/s], (K_C x_C)[1] [rad/s], theta_e [rad]) at the plant ``state``."""
     x_e, y_e, theta_e = pose_errors(state.x, state.y, state.yaw, x_ref, y_ref, yaw_ref)

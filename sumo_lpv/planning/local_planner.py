@@ -161,7 +161,7 @@ def plan_target(plan, c):
     return stops_for_light
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference_car_step(car, target, s_grid, table, slip, limits, dt):
     """The reference of the car ``car`` (s [m], v [m/s], a [m/s^2]) now, then advance it
     by ``dt`` towards ``target`` (v_env, a_env, stop position [m], braking limit [m/s^2])."""

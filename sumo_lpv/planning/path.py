@@ -118,7 +118,7 @@ def relaxed(s: np.ndarray, u: np.ndarray, length: float) -> np.ndarray:
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def path_point(grid, table, s):
     """Row of ``table`` (x, y, heading, curvature, slip curvature per sample of ``grid``)
     interpolated linearly at arc length ``s`` (clamped to the path)."""

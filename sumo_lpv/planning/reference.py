@@ -30,7 +30,7 @@ class ReferencePoint(NamedTuple):
     slip_curvature: float = 0.0  # 1/m, the lagged curvature that sideslip is built on
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference_point(grid, table, s, v, a, slip):
     """``reference_at`` on a path's arrays (``ArcPath.s``, ``ArcPath.table``)."""
     x, y, heading, kappa, kappa_slip = path_point(grid, table, s)

@@ -132,6 +132,14 @@ class SumoBackend(Protocol):
     def step(self) -> None:
         """One SUMO step."""
 
+    def refresh(self) -> None:
+        """What is read of SUMO from now on is read anew: after its step (``step`` does it;
+        a loop that steps SUMO on its own calls this after every step) or a change made
+        to it between steps (a vehicle removed)."""
+
+    def index_lanes(self) -> None:
+        """Tell empty lanes by every vehicle's lane, read once per step (for a fleet)."""
+
     def time(self) -> float:
         """Simulated time, s."""
 
@@ -223,6 +231,13 @@ class ApiBackend:
         self._routes: dict[str, _OwnRoute] = {}  # of the vehicles taken control of
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
         self._lane_lengths: dict[str, float] = {}  # m
+        # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
+        # watches the same lanes and lights, and SUMO changes them only in its step
+        # (moveToXY and setSpeed act in the next one)
+        self._on_lanes: dict[str, list[LaneVehicle]] = {}
+        self._signals: dict[str, str] = {}  # the state of each traffic light asked about
+        self._index_lanes = False  # see ``index_lanes``
+        self._occupied: set[str] | None = None  # lanes holding a vehicle (None: unread)
         self._shapes: dict[str, tuple[tuple[float, float], ...]] = {}  # of hinted lanes
 
     def start(self, args: list[str]) -> None:
@@ -244,6 +259,19 @@ class ApiBackend:
 
     def step(self) -> None:
         self.api.simulationStep()
+        self.refresh()
+
+    def refresh(self) -> None:
+        self._on_lanes.clear()
+        self._signals.clear()
+        self._occupied = None
+
+    def index_lanes(self) -> None:
+        """From now on ``lane_vehicles`` asks SUMO only about lanes that hold a vehicle:
+        once per step every vehicle's lane is read. Worth it where many planners watch
+        many lanes, most of them empty (a fleet: about 20 lanes per vehicle and step,
+        barcelona_grid), not for one ego (fewer lanes than vehicles)."""
+        self._index_lanes = True
 
     def time(self) -> float:
         return float(self.api.simulation.getTime())
@@ -323,6 +351,7 @@ class ApiBackend:
             v.setRoute(vehicle_id, list(own.edges[start:]))
         except self.errors:
             return False
+        self._on_lanes.clear()  # its next edges, as other planners see them, changed
         self._routes[vehicle_id] = own._replace(start=start, restored=own.restored + 1)
         return True
 
@@ -449,7 +478,23 @@ class ApiBackend:
 
     def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
         """The vehicles on a lane now, with their lane position as the distance to its end
-        (SUMO's positions are the front bumper's)."""
+        (SUMO's positions are the front bumper's); read once per step (shared: not to be
+        changed)."""
+        found = self._on_lanes.get(lane_id)
+        if found is None:
+            empty = self._index_lanes and lane_id not in self._occupied_lanes()
+            found = self._on_lanes[lane_id] = [] if empty else self._read_lane(lane_id)
+        return found
+
+    def _occupied_lanes(self) -> set[str]:
+        """The lanes holding a vehicle now (a vehicle is on the lane of its front bumper,
+        as a lane's vehicles are)."""
+        if self._occupied is None:
+            v = self.api.vehicle
+            self._occupied = {v.getLaneID(other) for other in v.getIDList()}
+        return self._occupied
+
+    def _read_lane(self, lane_id: str) -> list[LaneVehicle]:
         v = self.api.vehicle
         length = self._lane_lengths.get(lane_id)
         if length is None:
@@ -464,8 +509,13 @@ class ApiBackend:
         return found
 
     def link_state(self, tls_id: str, link_index: int) -> str:
-        """The current signal of one link of a traffic light (r, y, g, G, ...)."""
-        return self.api.trafficlight.getRedYellowGreenState(tls_id)[link_index]
+        """The current signal of one link of a traffic light (r, y, g, G, ...), read once
+        per step."""
+        state = self._signals.get(tls_id)
+        if state is None:
+            state = self._signals[tls_id] = \
+                self.api.trafficlight.getRedYellowGreenState(tls_id)
+        return state[link_index]
 
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""

@@ -18,6 +18,7 @@ class FleetSumo:
         if api is None:
             raise TypeError("a fleet needs a libsumo or traci backend (ApiBackend)")
         self.api: Any = api
+        self.backend = backend
 
     def present(self) -> list[str]:
         """Every vehicle in the network now."""
@@ -37,3 +38,4 @@ class FleetSumo:
     def remove(self, vehicle_id: str) -> None:
         """Take a vehicle out as arrived (its trip ends now)."""
         self.api.vehicle.remove(vehicle_id, REMOVE_ARRIVED)
+        self.backend.refresh()

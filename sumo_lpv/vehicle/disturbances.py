@@ -116,7 +116,7 @@ class ActuatorModel(NamedTuple):
     steer: np.ndarray  # (1,) rad, the steering applied last
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _delayed(queue, n, head, slot, value):
     """Push ``value``, pop the one ``n`` samples old (``value`` itself for n = 0)."""
     if n == 0:
@@ -128,7 +128,7 @@ def _delayed(queue, n, head, slot, value):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def actuate(act, force, steer):
     """The (force [N], steer [rad]) acting on the plant this sample for the given commands."""
     force = _delayed(act.force_queue, act.n_force, act.head, 0, force)
