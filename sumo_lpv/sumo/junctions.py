@@ -29,7 +29,7 @@ import shapely
 
 from sumo_lpv.planning.junction import Approach, Area, Foe
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.sumo.backend import LaneVehicle, SumoBackend
+from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.network import via_lanes
 
 STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
@@ -217,30 +217,32 @@ class JunctionObserver:
     def approach(self, crossing: Crossing, leader_rear: float,
                  leader_speed: float) -> Approach:
         """The crossing's areas with their foes now (leader rear, m path arc length)."""
-        seen: dict[str, list[LaneVehicle]] = {}
         ego_state = self._state(crossing.signal)
-        areas = []
-        for conflict in crossing.conflicts:
-            foe_state = self._state(conflict.signal)
-            yields = foe_must_yield(conflict, ego_state, foe_state)
-            signal = stopped_by_light(foe_state)
-            foes = []
-            for watch in conflict.watches:
-                if watch.lane not in seen:
-                    seen[watch.lane] = self.backend.lane_vehicles(watch.lane)
-                for car in seen[watch.lane]:
-                    if car.vehicle_id == self.vehicle_id or \
-                            car.next_edges[:len(watch.then)] != watch.then:
-                        continue
-                    to_enter = car.to_lane_end + watch.offset
-                    to_exit = to_enter + conflict.foe_length + car.length
-                    if to_exit > 0.0:
-                        foes.append(Foe(to_enter, to_exit, car.speed, car.accel,
-                                        conflict.lane_speed, yields, signal))
-            areas.append(Area(conflict.enter, conflict.exit, tuple(foes)))
-        return Approach(crossing.entry, crossing.exit, tuple(areas), leader_rear,
-                        leader_speed, crossing.stops,
-                        tuple(not c.foe_yields for c in crossing.conflicts))
+        areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state))
+                      for c in crossing.conflicts)
+        return Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
+                        crossing.stops, tuple(not c.foe_yields for c in crossing.conflicts))
+
+    def _foes(self, conflict: Conflict, ego_state: str) -> tuple[Foe, ...]:
+        """The cars on the conflict's watched lanes that have not left its area (the ego's
+        link showing ``ego_state``); the foe link's signal is read only when there is one
+        (most areas have none)."""
+        near = [(watch, car) for watch in conflict.watches
+                for car in self.backend.lane_vehicles(watch.lane)
+                if car.vehicle_id != self.vehicle_id
+                and car.next_edges[:len(watch.then)] == watch.then
+                and car.to_lane_end + watch.offset + conflict.foe_length + car.length > 0.0]
+        if not near:
+            return ()
+        foe_state = self._state(conflict.signal)
+        yields = foe_must_yield(conflict, ego_state, foe_state)
+        signal = stopped_by_light(foe_state)
+        foes = []
+        for watch, car in near:
+            to_enter = car.to_lane_end + watch.offset
+            foes.append(Foe(to_enter, to_enter + conflict.foe_length + car.length, car.speed,
+                            car.accel, conflict.lane_speed, yields, signal))
+        return tuple(foes)
 
     def leader_in_junction(self, crossing: Crossing, front: float,
                            ego_width: float) -> tuple[str, float, float] | None:
