@@ -13,6 +13,9 @@ from sumo_lpv.columns import FLEET_COLUMNS, FLEET_SUMMARY_KEYS
 from sumo_lpv.config import ConfigError, load_scenario
 from sumo_lpv.fleet import chosen
 from sumo_lpv.run import execute
+from sumo_lpv.sumo.backend import ApiBackend
+from sumo_lpv.sumo.fleet_sumo import FleetSumo
+from sumo_lpv.sumo.traffic import random_traffic
 from sumo_lpv.sumo.tripinfo import traffic_figures
 
 DURATION = 200.0
@@ -133,3 +136,31 @@ def test_two_by_two_study_over_fleet_share_runs_and_reports(networks, tmp_path):
     assert sorted(report["fleet.share"]) == [0.0, 0.5]
     assert (out / "plots" / "traffic_human_mean_time_loss_s.png") in written
     assert "time loss, human-driven" in (out / "report.md").read_text()
+
+
+def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
+    """With the fleet's lane index every lane's vehicles (IDs, in SUMO's order) are the
+    lane's own at every step, empty lanes included; a vehicle removed between steps is
+    gone from the next read (``refresh``)."""
+    scenario = load_scenario(networks["grid3"], {"density": 60.0, "seed": 3})
+    routes = random_traffic(scenario.network, tmp_path, 60.0, 3, 60.0)
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(scenario.network), "-r", str(routes), "--step-length", "0.1",
+                   "--no-step-log", "--no-warnings"])
+    try:
+        backend.index_lanes()
+        lanes = backend.api.lane.getIDList()
+        occupied = 0
+        for _ in range(400):
+            backend.step()
+            for lane in lanes:
+                ids = [v.vehicle_id for v in backend.lane_vehicles(lane)]
+                assert ids == list(backend.api.lane.getLastStepVehicleIDs(lane))
+                occupied += bool(ids)
+        assert occupied > 1000  # the check saw traffic
+        lane = next(lane for lane in lanes if backend.lane_vehicles(lane))
+        gone = backend.lane_vehicles(lane)[0].vehicle_id
+        FleetSumo(backend).remove(gone)
+        assert gone not in [v.vehicle_id for v in backend.lane_vehicles(lane)]
+    finally:
+        backend.close()
