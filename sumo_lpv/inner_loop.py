@@ -5,6 +5,13 @@ together for a number of inner samples and logs each sample in ``log`` (columns
 ``TRACKING_COLUMNS``, the plant state before the sample). With the LPV cascade (or its
 fixed-gain variant) the whole loop runs compiled (``drive_cascade``); other controllers
 run the same loop in Python.
+
+The compiled helpers it calls that take bundles of arrays (sensors and actuators, the
+cascade and its loops, the delay predictor, the reference car) are inlined
+(``inline="always"``): around a call it does not inline, numba counts a reference up and
+down for every array the bundle holds, atomically, some 200 times per sample in all, which
+cost more than the loop's arithmetic (5.4-6.0 against 2.6-4.6 us per sample in a fleet's
+loop, 2-core VM).
 """
 
 from __future__ import annotations
