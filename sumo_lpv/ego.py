@@ -22,7 +22,9 @@ from sumo_lpv.lane_change import (
     SWING_OUT_ROOM,
     LanePlan,
     Own,
+    queue_gap,
     queue_room,
+    queued,
     slow_lane,
 )
 from sumo_lpv.planning import junction
@@ -204,6 +206,9 @@ class EgoDriver(Ego):
         self.seed = seed
         self.lanes = lanes
         self._change_side = 0
+        # m, arc length of the front bumper's stop that keeps the room to swing out behind a
+        # standing queue ahead on its lane (``_with_room``; inf: none)
+        self._room_stop = math.inf
         self._net = net
         self.junction_counts = junction.DecisionCounts()
         self.junctions: JunctionsAhead | None = None
@@ -245,9 +250,8 @@ class EgoDriver(Ego):
             sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
         light = self._signal()
         traffic = self._traffic(sur, light)
-        if self.lanes is not None and self.lanes.keeps_room(sur.edge, sur.lane_index):
-            traffic = traffic._replace(leader_gap=sur.leader_gap - self._swing_out_room(sur))
-        planner.update(self.s, plant.x[3], traffic)
+        front = self.s + self.front
+        planner.update(self.s, plant.x[3], self._with_room(traffic, sur, front))
         steps = len(inner.log)
         distance = inner.run(steps)
         context = (sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
@@ -265,8 +269,22 @@ class EgoDriver(Ego):
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
         backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
         if self.lanes is not None:
-            self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane)
+            self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane,
+                              front)
         return self._record(rows, distance, light, sur, traffic.yield_distance)
+
+    def _with_room(self, traffic: Traffic, sur: Surroundings, front: float) -> Traffic:
+        """``traffic`` for the planner where the ego keeps the room to swing out
+        (``LanePlan.keeps_room``; the front bumper at arc length ``front`` [m]): that much
+        more gap to a slow leader (``_swing_out_room``), and a stop SWING_OUT_ROOM behind
+        where it would stand in a standing queue further ahead (``_room_stop``; seen from
+        where it can still stop there gently, ``lane_change.queued``)."""
+        if self.lanes is None or not self.lanes.keeps_room(sur.edge, sur.lane_index):
+            return traffic
+        margin = self.planner_config.stop_line_margin
+        return traffic._replace(
+            leader_gap=sur.leader_gap - self._swing_out_room(sur),
+            yield_distance=min(traffic.yield_distance, self._room_stop - front + margin))
 
     def _swing_out_room(self, sur: Surroundings) -> float:
         """The room [m] to keep, beyond the usual gap, behind a slow leader to pull out from
@@ -295,12 +313,15 @@ class EgoDriver(Ego):
             yield_distance=stop - front + self.planner_config.stop_line_margin)
 
     def _change_lane(self, now: float, sur: Surroundings, light: SignalAhead | None,
-                     yield_distance: float, path_edge: str, path_lane: int) -> None:
+                     yield_distance: float, path_edge: str, path_lane: int,
+                     front: float) -> None:
         """Change lane when the lane plan says so (``lane_change``): for a planned change
         it waits for, or for speed only on the path's own lane (no change under way); the
         path rebuilt from where the reference car is, the planner, the inner loop and the
-        controller kept."""
+        controller kept. Also sets ``_room_stop`` (``front`` [m]: the arc length of the
+        front bumper where ``sur`` saw it)."""
         assert self.lanes is not None and self.planner is not None
+        self._room_stop = math.inf
         s_ref = max(float(self.planner.car[0]), self.s)
         planned = self.lanes.pending(self.path, sur.edge, sur.lane_index, s_ref) is not None
         if sur.edge.startswith(":") or (
@@ -308,10 +329,12 @@ class EgoDriver(Ego):
             return
         limit = float(self.path.speed_limits[min(int(np.searchsorted(self.path.path.s, s_ref)),
                                                  len(self.path.speed_limits) - 1)])
+        full, queue = self._queues(sur.edge, sur.lane_index)
         own = Own(self.speed, limit, sur.leader_gap, sur.leader_speed,
                   min(light.distance if light else math.inf, yield_distance),
-                  self.planner_config.min_gap)
-        full = self._full_lanes(sur.edge, sur.lane_index)
+                  self.planner_config.min_gap, queue_gap=queue)
+        if queued(own):
+            self._room_stop = front + queue - own.min_gap - SWING_OUT_ROOM
         lanes = self.backend.neighbour_lanes(self.vehicle_id) \
             if planned or slow_lane(own) or sur.lane_index in full else []
         path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index,
@@ -324,20 +347,24 @@ class EgoDriver(Ego):
             if self.junctions is not None:
                 self.junctions.follow()
 
-    def _full_lanes(self, edge: str, lane: int) -> frozenset[int]:
+    def _queues(self, edge: str, lane: int) -> tuple[frozenset[int], float]:
         """The lanes of ``edge`` (the ego on ``lane``) whose continuation on the next route
-        edge is full with a standing queue (``lane_change.queue_room``)."""
+        edge is full with a standing queue (``lane_change.queue_room``), and the gap [m] to
+        where the ego will stand in the standing queue on its own lane
+        (``lane_change.queue_gap``; inf: none, or on the last edge)."""
         assert self.lanes is not None
         lanes = self.lanes.continuations(edge)
         on_lanes = {index: self.backend.lane_vehicles(ids[0]) for index, ids in lanes.items()}
         to_end = next((v.to_lane_end for v in on_lanes.get(lane, [])
                        if v.vehicle_id == self.vehicle_id), None)
         if to_end is None:
-            return frozenset()
+            return frozenset(), math.inf
+        min_gap = self.planner_config.min_gap
         return frozenset(
             index for index, (_, next_lane, length) in lanes.items()
             if queue_room(on_lanes[index], to_end, self.backend.lane_vehicles(next_lane),
-                          length, self.planner_config.min_gap) < FULL_ROOM)
+                          length, min_gap) < FULL_ROOM), queue_gap(on_lanes[lane], to_end,
+                                                                     min_gap)
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:

@@ -88,6 +88,7 @@ EDGE_MARGIN = 5.0  # m of the edge left after the change (10 m kept the ego seco
 SWING_OUT_ROOM = CLEAR_SHARE * MIN_CHANGE_LENGTH + 1.0  # m
 ROOM_DECEL = 2.0  # m/s^2: the room is kept only where braking this hard leaves it ...
 ROOM_SLACK = 1.0  # m: ... (once kept, while no more than this is missing)
+QUEUE_NOTICE = 10.0  # m of that room to spare where a standing queue ahead is noticed
 SAME_PLAN = 0.5  # lane changes: a lane needing fewer more than this is as good
 BLEND_SPACING = 0.5  # m between the points of the blend
 # m at the start of a lane's continuation behind a standing queue, below which it is full:
@@ -115,14 +116,30 @@ class Own(NamedTuple):
     stop_distance: float  # m, front bumper to a stop line or yield point ahead (inf: none)
     min_gap: float  # m, standing gap
     edge_left: float = math.inf  # m, reference position to the end of the edge
+    queue_gap: float = math.inf  # m, front bumper to where it will stand behind the first
+    # standing vehicle ahead on its lane (``queue_gap``; inf: none)
+
+
+def look_ahead(own: Own) -> float:
+    """How far [m] ahead a slow leader or a standing queue makes the lane slow."""
+    return max(LOOK_MIN, LOOK_TIME * own.speed)
+
+
+def queued(own: Own) -> bool:
+    """The ego will stand behind a standing queue on its lane (it may lie beyond a moving
+    leader) within the look-ahead, or as near as the room to swing out behind it can still
+    be kept with QUEUE_NOTICE m to spare (``_room_left``: on a fast road the look-ahead
+    is nearer than that), with no stop line or yield point before it."""
+    near = own.queue_gap < look_ahead(own) or _room_left(own, own.queue_gap) < QUEUE_NOTICE
+    return near and own.stop_distance >= own.queue_gap
 
 
 def slow_lane(own: Own) -> bool:
     """A leader within the look-ahead (LOOK_TIME, at least LOOK_MIN) is slower than
-    SLOW_SHARE of the speed limit, and no stop line or yield point comes before it."""
-    look = max(LOOK_MIN, LOOK_TIME * own.speed)
-    return (own.leader_gap < look and own.leader_speed < SLOW_SHARE * own.speed_limit
-            and own.stop_distance >= own.leader_gap)
+    SLOW_SHARE of the speed limit, and no stop line or yield point comes before it; or the
+    lane is ``queued``."""
+    return (own.leader_gap < look_ahead(own) and own.leader_speed < SLOW_SHARE * own.speed_limit
+            and own.stop_distance >= own.leader_gap) or queued(own)
 
 
 def expected_speed(gap: float, speed: float, limit: float, look: float) -> float:
@@ -158,6 +175,21 @@ def queue_room(on_lane: list[LaneVehicle], to_end: float, following: list[LaneVe
     return length - tail.to_lane_end - tail.length - ahead
 
 
+def queue_gap(on_lane: list[LaneVehicle], to_end: float, min_gap: float) -> float:
+    """Gap [m] from the front bumper (``to_end`` m before the end of its lane) to where it
+    will stand behind the first standing vehicle ahead among ``on_lane`` (the vehicles on
+    its lane) once those between have joined that one, each with ``min_gap``; inf when
+    none ahead stands."""
+    ahead = sorted((v for v in on_lane if v.to_lane_end < to_end - 1e-6),
+                   key=lambda v: -v.to_lane_end)  # nearest first
+    between = 0.0
+    for v in ahead:
+        if v.speed < STANDING_SPEED:
+            return to_end - v.to_lane_end - v.length - between
+        between += v.length + min_gap
+    return math.inf
+
+
 class LaneChooser:
     """Decides, step by step, when the ego changes lane for speed (see module doc)."""
 
@@ -181,7 +213,8 @@ class LaneChooser:
         found = self._faster_lane(own, lanes, through, current, full) \
             if now - self._last_change >= COOLDOWN else None
         self.wants = (slow_lane(own) and current in through and (self.wants or found is not None)
-                      and _room_left(own) >= (-ROOM_SLACK if self.wants else 0.0))
+                      and _room_left(own, own.queue_gap if queued(own) else own.leader_gap)
+                      >= (-ROOM_SLACK if self.wants else 0.0))
         if found is None:
             self._gain_since = None
             return None
@@ -206,9 +239,10 @@ class LaneChooser:
         blocked = current in full
         if not (slow_lane(own) or blocked) or current not in through:
             return None
-        look = max(LOOK_MIN, LOOK_TIME * own.speed)
-        mine = expected_speed(own.leader_gap, own.leader_speed, own.speed_limit, look)
-        extra = DETOUR if blocked or own.leader_speed < STANDING_SPEED else 0.0
+        look = look_ahead(own)
+        mine = 0.0 if queued(own) else expected_speed(own.leader_gap, own.leader_speed,
+                                                      own.speed_limit, look)
+        extra = DETOUR if blocked or own.leader_speed < STANDING_SPEED or queued(own) else 0.0
         best: tuple[float, float, NeighbourLane] | None = None  # (more changes, -speed, lane)
         for lane in lanes:
             more = through.get(lane.lane_index, math.inf) - through[current]
@@ -222,11 +256,11 @@ class LaneChooser:
         return None if best is None else (best[2], best[0] > 0.0)
 
 
-def _room_left(own: Own) -> float:
+def _room_left(own: Own, stand: float) -> float:
     """Metres to spare [m] when the ego brakes at ROOM_DECEL to stop SWING_OUT_ROOM (plus
-    its standing gap) behind its leader (negative: that room cannot be kept)."""
-    return (own.leader_gap - own.min_gap - SWING_OUT_ROOM
-            - own.speed * own.speed / (2.0 * ROOM_DECEL))
+    its standing gap) behind where it will stand, ``stand`` m ahead of its front bumper
+    (negative: that room cannot be kept)."""
+    return stand - own.min_gap - SWING_OUT_ROOM - own.speed * own.speed / (2.0 * ROOM_DECEL)
 
 
 def changed_path(path: ReferencePath, s_join: float, length: float, target: Centerline,

@@ -268,6 +268,35 @@ def test_past_a_queue_that_never_moves_the_ego_changes_into_the_flow_and_back(le
     assert summary["ssm_serious_conflicts"] == 0 and summary["rmse_lat_m"] < 0.05
 
 
+# a car ahead of the ego on AB_1 that drives up to the queue and stays behind it
+FOLLOWED = ('<vehicle id="ahead" route="ae" depart="6" departLane="1" departSpeed="max">'
+            '<stop lane="AB_1" endPos="211.5" duration="10000"/></vehicle>\n')
+
+
+def test_a_queue_beyond_a_moving_leader_is_seen_and_the_room_kept_to_pull_out(left_turn,
+                                                                              tmp_path):
+    """The ego (its plan: lane 1 of AB and BC for the left turn at C) follows a moving car
+    into a queue on AB_1 that never moves; lane 0 is free. Seeing only its leader, the
+    ego stood close behind it once that one had stopped and could not pull out any more
+    (barcelona_grid, density 120, seed 6, C1s3: stuck). It keeps the room from where it
+    sees the standing queue beyond its leader, pulls out, passes and turns left."""
+    routes = tmp_path / "followed.rou.xml"
+    routes.write_text('<routes>\n<route id="ab" edges="AB BC CE"/>\n'
+                      f'<route id="ae" edges="AB BC CE"/>\n{QUEUE}{FOLLOWED}</routes>\n')
+    scenario = load_scenario(left_turn, {
+        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 40.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"], "depart": 10.0}})
+    summary = execute(scenario, tmp_path / "run").summary
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["speed_lane_changes"] == 1 and summary["ssm_serious_conflicts"] == 0
+    log = pd.read_csv(tmp_path / "run" / "trajectory.csv")
+    lane1 = -LANE_WIDTH / 2  # y [m] of AB_1's centre
+    behind = log[(log.leader_id == "ahead") & ((log.y_m - lane1).abs() < 0.2)]
+    # in its lane behind that car, never closer than the room a change from a standstill
+    # needs (``gaps_allow``: 0.75 of 15 m beyond the standing gap)
+    assert behind.leader_gap_m.min() > 2.5 + 0.75 * 15.0
+
+
 # a queue that never moves on BC_1 from 5 m after its start
 FULL = "".join(f'<vehicle id="q{i}" route="bc" depart="0" departPos="{p}" departLane="1">'
                f'<stop lane="BC_1" endPos="{p}" duration="10000"/></vehicle>\n'
