@@ -161,9 +161,11 @@ class Ego(ABC):
         return self.path.label(self.s)
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
-                sur: Surroundings, yield_distance: float = float("inf")) -> StepRecord:
+                sur: Surroundings, yield_distance: float = float("inf"),
+                change_wait: float = float("inf")) -> StepRecord:
         """The step's record; remembers ``light`` for the next red-light check
-        (``yield_distance``: m from the front bumper to where a junction stops it)."""
+        (``yield_distance``: m from the front bumper to where a junction or a planned lane
+        change's wait stops it; ``change_wait``: that to the lane change's wait)."""
         passed_red = ran_red(self.backend, self._light, self.s + self.front)
         self._light = light
         no_lane = sur.lane_index < 0
@@ -171,7 +173,7 @@ class Ego(ABC):
         off_lane = offset > OFF_LANE and not sur.edge.startswith(":")
         reason = waiting_for(sur.leader_gap, sur.leader_speed,
                              light.distance if light else float("inf"),
-                             light.state if light else "", yield_distance)
+                             light.state if light else "", yield_distance, change_wait)
         return StepRecord(rows, distance, passed_red, off_lane, no_lane, offset, reason,
                           sur.edge)
 
@@ -218,6 +220,11 @@ class EgoDriver(Ego):
         """Lane changes made for speed (``lane_change``)."""
         return self.lanes.chooser.changes if self.lanes is not None else 0
 
+    @property
+    def planned_lane_changes(self) -> int:
+        """The lane plan's changes made where the gaps allowed (``LanePlan.pending``)."""
+        return self.lanes.planned_changes if self.lanes is not None else 0
+
     def start(self, dt: float) -> tuple[LocalPlanner, BicyclePlant, InnerLoop]:
         """Take control of the (inserted) vehicle where SUMO put it, standing; SUMO steps
         ``dt`` s."""
@@ -250,7 +257,7 @@ class EgoDriver(Ego):
             sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
         light = self._signal()
         traffic = self._traffic(sur, light)
-        front = self.s + self.front
+        front, change_wait = self.s + self.front, self._change_wait(sur)
         planner.update(self.s, plant.x[3], self._with_room(traffic, sur, front))
         steps = len(inner.log)
         distance = inner.run(steps)
@@ -271,7 +278,7 @@ class EgoDriver(Ego):
         if self.lanes is not None:
             self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane,
                               front)
-        return self._record(rows, distance, light, sur, traffic.yield_distance)
+        return self._record(rows, distance, light, sur, traffic.yield_distance, change_wait)
 
     def _with_room(self, traffic: Traffic, sur: Surroundings, front: float) -> Traffic:
         """``traffic`` for the planner where the ego keeps the room to swing out
@@ -298,19 +305,26 @@ class EgoDriver(Ego):
 
     def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
         """``traffic_of`` with the stop the junctions ahead ask for, or the place to wait
-        for a planned lane change's gap (``LanePlan.wait_at``), the nearer (the planner
-        stops ``stop_line_margin`` before it: given that much further, the front bumper
-        stops at the waiting place itself)."""
+        for a planned lane change's gap (``_change_wait``), the nearer (the planner stops
+        ``stop_line_margin`` before it: given that much further, the front bumper stops at
+        the stop itself)."""
         traffic = traffic_of(sur, light)
         front = self.s + self.front
         stop = math.inf
         if self.junctions is not None:
             stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
-        if self.lanes is not None:  # where it waits for a planned lane change's gap
-            stop = min(stop, self.front + self.lanes.wait_at(
-                self.path, self.s, self.planner_config.horizon, sur.edge, sur.lane_index))
-        return traffic._replace(
-            yield_distance=stop - front + self.planner_config.stop_line_margin)
+        return traffic._replace(yield_distance=min(
+            stop - front + self.planner_config.stop_line_margin, self._change_wait(sur)))
+
+    def _change_wait(self, sur: Surroundings) -> float:
+        """Metres from the front bumper to where the ego waits for a planned lane change's
+        gap (``LanePlan.wait_at``), plus ``stop_line_margin`` as for ``_traffic``'s stops
+        (inf: none)."""
+        if self.lanes is None:
+            return math.inf
+        p = self.planner_config
+        return (self.lanes.wait_at(self.path, self.s, p.horizon, sur.edge, sur.lane_index)
+                - self.s + p.stop_line_margin)
 
     def _change_lane(self, now: float, sur: Surroundings, light: SignalAhead | None,
                      yield_distance: float, path_edge: str, path_lane: int,

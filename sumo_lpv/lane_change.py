@@ -318,6 +318,7 @@ class LanePlan:
         self.net, self.route, self.vclass = net, route, vclass
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
+        self.planned_changes = 0  # planned changes made on gaps (``pending``), not fixed moves
         self._k = 0  # index in ``route`` of the edge the ego was last on
         self._on: tuple[str, int] = ("", -1)  # (edge, lane) of the last decision
         self._waits = False  # at the last decision, for a planned change behind a slow leader
@@ -354,6 +355,7 @@ class LanePlan:
                                        0.0)
             if beside is None or not gaps_allow(own, beside, change_length(own.speed)):
                 return None
+            self.planned_changes += 1
             return self._changed(path, s, k, planned.target, own.speed)
         target = self.chooser.choose(now, own, lanes, self._through[k], lane, full)
         return None if target is None else self._changed(path, s, k, target, own.speed)

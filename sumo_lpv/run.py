@@ -436,6 +436,8 @@ def _summary(scenario: Scenario, session: _Session | None, books: _Books,
         "lane_changes": _lane_changes(log),
         "speed_lane_changes": session.ego.lane_changes
         if session is not None and isinstance(session.ego, EgoDriver) else None,
+        "planned_lane_changes": session.ego.planned_lane_changes
+        if session is not None and isinstance(session.ego, EgoDriver) else None,
         "stuck_reason": books.stuck_reason,
         "saturated_steps": controller.saturation_count if controller else None,
         "scheduling_clamped_steps": controller.scheduling_clamped_count if controller

@@ -31,7 +31,8 @@ SUMMARY_KEYS = (
     "red_light_violations", "teleports", "off_lane_steps", "saturated_steps",
     "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3", "ssm_conflicts",
     "ssm_serious_conflicts", "min_ttc_s", "min_pet_s", "max_drac_mps2", "lane_changes",
-    "speed_lane_changes", *(f"junction_{kind}" for kind in JUNCTION_DECISIONS),
+    "speed_lane_changes", "planned_lane_changes",
+    *(f"junction_{kind}" for kind in JUNCTION_DECISIONS),
     *FLEET_SUMMARY_KEYS,
 )
 TIMING_KEYS = ("wall_time_s",)

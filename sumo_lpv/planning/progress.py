@@ -14,17 +14,21 @@ PROGRESS = 1.0  # m along the path that counts as progress
 CLOSE = 15.0  # m: a standing leader or a red stop line this close is what the ego waits for
 
 LEADER, RED_LIGHT, FOE, NONE = "leader standing", "red light", "waiting for a foe", "none"
+LANE_GAP = "waiting for a gap to change lane"
 
 
 def waiting_for(leader_gap: float, leader_speed: float, light_distance: float,
-                light_state: str, yield_distance: float) -> str:
-    """Why a standing ego waits (distances in m from its front bumper, speeds in m/s)."""
+                light_state: str, yield_distance: float,
+                change_wait: float = float("inf")) -> str:
+    """Why a standing ego waits (distances in m from its front bumper, speeds in m/s;
+    ``yield_distance``: to its nearest stop, a junction's or the place where it waits for
+    a planned lane change's gap, ``change_wait``: to the latter)."""
     if leader_gap < CLOSE and leader_speed < 0.1:
         return LEADER
     if light_distance < CLOSE and light_state in ("r", "R", "y", "Y"):
         return RED_LIGHT
     if yield_distance < CLOSE:
-        return FOE
+        return LANE_GAP if change_wait <= yield_distance else FOE
     return NONE
 
 

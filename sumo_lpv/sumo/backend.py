@@ -358,10 +358,18 @@ class ApiBackend:
     def _route_links(self, edges: tuple[str, ...]) -> frozenset[str]:
         """The internal edges SUMO finds between consecutive ``edges`` when it maps a car
         onto its route (MSEdge::getInternalFollowingEdge: the link of the lowest lane index
-        that leads to the next edge, and on through an internal junction)."""
+        that leads to the next edge, and on through an internal junction); none of a
+        junction the route crosses twice: there the nearest lane of the route may be the
+        other crossing's link (barcelona_grid, density 120, seed 9, g1_1: SUMO had the ego
+        on the C1s2 -> C1s1 link it had taken 100 s before while it crossed it westbound,
+        the route's position set back, and counted a collision with the car beside it)."""
         lane = self.api.lane
+        ends = [self.api.edge.getToJunction(edge) for edge in edges[:-1]]
+        twice = {junction for junction in ends if ends.count(junction) > 1}
         found: set[str] = set()
-        for edge, follower in itertools.pairwise(edges):
+        for (edge, follower), junction in zip(itertools.pairwise(edges), ends, strict=True):
+            if junction in twice:
+                continue
             here = edge
             while here:
                 via = next((link[4] for i in range(self.api.edge.getLaneNumber(here))
