@@ -19,7 +19,12 @@ close to its leader to swing out. Hysteresis: the gain must last ``DWELL`` s, an
 a change none follows for ``COOLDOWN`` s, so the ego does not weave. Once a faster lane
 was seen, the ego keeps ``SWING_OUT_ROOM`` more to its slow leader for as long as its
 lane stays slow on that edge (also while the lane beside stands, e.g. at a red), to pull
-out from a standstill.
+out from a standstill. A standing queue further ahead on the ego's lane, beyond a moving
+leader, makes the lane slow as a standing leader does (``queued``: seen from where the room
+behind it can still be kept), and the room is then kept behind where the ego will stand in
+it: following only its leader into such a queue, the ego stood close behind it once that
+one had stopped, and could not pull out any more (barcelona_grid, density 120, seed 6,
+C1s3: a queue of left-turners into a gridlocked street, the lane beside empty).
 
 Planned (strategic) changes are made the same way. The lane plan (``network.choose_lanes``)
 puts the change its next turn needs on an edge, and the centre-line moves across there along
@@ -96,7 +101,8 @@ BLEND_SPACING = 0.5  # m between the points of the blend
 FULL_ROOM = 20.0
 # m of the edge before the start of a planned change's fixed move: the waiting car's rear (up
 # to HOLD_MIN - HOLD_MARGIN behind its CoG) is off the junction; on shorter stretches the
-# fixed move is kept
+# fixed move is kept (on the edges under ``network.CHANGE_ROOM``, as the lane plan's cost
+# assumes: a test holds the two together)
 HOLD_MIN = 4.0
 HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
 

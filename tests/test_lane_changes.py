@@ -16,18 +16,32 @@ from sumo_lpv.lane_change import (
     COOLDOWN,
     DETOUR_DWELL,
     DWELL,
+    EDGE_MARGIN,
     FULL_ROOM,
+    HOLD_MARGIN,
+    HOLD_MIN,
+    MIN_CHANGE_LENGTH,
     SAME_PLAN,
     SWING_OUT_ROOM,
     LaneChooser,
     Own,
     changed_path,
+    queue_gap,
     queue_room,
+    queued,
 )
+from sumo_lpv.planning.progress import FOE, LANE_GAP, waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import LaneVehicle, NeighbourLane
-from sumo_lpv.sumo.network import Centerline, choose_lanes, read_net, through_lanes
+from sumo_lpv.sumo.network import (
+    CHANGE_ROOM,
+    Centerline,
+    _change_span,
+    choose_lanes,
+    read_net,
+    through_lanes,
+)
 
 LANE_WIDTH = 3.2  # m
 
@@ -171,6 +185,40 @@ def test_the_room_behind_a_standing_queue_counts_the_cars_on_the_way_there():
     assert queue_room(ahead, 50.0, queue, 100.0, 2.5) == pytest.approx(7.5)
     assert queue_room([], 50.0, [_car(0.0), _car(80.0, 1.0)], 100.0, 2.5) == math.inf
     assert queue_room([], 50.0, [], 100.0, 2.5) == math.inf
+
+
+def test_the_gap_to_a_standing_queue_counts_the_moving_cars_that_join_it():
+    ego_at = 80.0  # m from the lane's end
+    lane = [_car(0.0), _car(7.5), _car(40.0, 6.0), _car(ego_at, 8.0), _car(95.0, 8.0)]
+    # the queue's last car's rear 17.5 m from the end, the car at 40 m joins it first
+    assert queue_gap(lane, ego_at, 2.5) == pytest.approx(80.0 - 12.5 - 7.5)
+    assert queue_gap([_car(10.0, 3.0), _car(ego_at)], ego_at, 2.5) == math.inf
+    free = Own(8.0, 8.33, 30.0, 8.0, math.inf, 2.5)  # a moving leader, no queue
+    assert not queued(free)
+    assert queued(free._replace(queue_gap=35.0))  # within the look-ahead (40 m)
+    assert not queued(free._replace(queue_gap=35.0, stop_distance=20.0))  # a red before it
+    fast = Own(13.89, 13.89, 80.0, 13.0, math.inf, 2.5)  # look-ahead 55.6 m
+    # seen from where the room can still be kept, though beyond the look-ahead
+    assert queued(fast._replace(queue_gap=70.0)) and not queued(fast._replace(queue_gap=90.0))
+
+
+def test_waiting_for_a_planned_change_has_its_own_reason():
+    far = math.inf
+    assert waiting_for(far, 0.0, far, "", 3.0, 3.0) == LANE_GAP
+    assert waiting_for(far, 0.0, far, "", 3.0) == FOE  # a junction's stop
+    assert waiting_for(far, 0.0, far, "", 3.0, 9.0) == FOE  # the junction's is nearer
+
+
+def test_the_lane_plan_and_the_tactical_changes_agree_on_which_edges_are_long_enough():
+    """``network.CHANGE_ROOM`` (the plan's poor-change cost) and ``LanePlan``'s rule for a
+    planned change made on gaps (HOLD_MIN before the fixed move, a change's length after
+    its wait) pick the same edges: an edge they disagree on would get its change where the
+    plan did not mean it to be."""
+    for length in np.arange(10.0, 150.0, 0.25):
+        start = _change_span(length)[0]
+        waits = (start >= HOLD_MIN and length - (start - HOLD_MARGIN)
+                 >= MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN)
+        assert waits == (length >= CHANGE_ROOM - 1e-9), length
 
 
 def test_before_a_full_continuation_a_lane_needing_a_change_back_after_the_short_dwell():

@@ -36,7 +36,10 @@ SHARED_LANE_COST = 0.6  # lane changes, per edge on a lane shared with oncoming 
 # first on one edge: a tie-breaker (below ``lane_change.SAME_PLAN``) that puts the plan's
 # changes one lane per edge onto edges long enough to wait on for a gap
 POOR_CHANGE_COST = 0.05
-CHANGE_ROOM = 40.0  # m (``lane_change``: shorter edges keep the centre-line's fixed move)
+# m: shorter edges keep the centre-line's fixed move. The same edges as ``lane_change``'s
+# rule for a change made on gaps (HOLD_MIN of edge before the fixed move starts at a tenth
+# of an edge under 50 m, ``_change_span``): a test holds the two together
+CHANGE_ROOM = 40.0
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 ROOM_REACH = 4.0  # m: the road's width beside the centre-line is looked for this far
 # m: the lanes' ground is closed (widened, then narrowed) by this much, which fills the
