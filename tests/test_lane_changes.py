@@ -299,18 +299,24 @@ FLOW = ('<vType id="flow" maxSpeed="8" lcStrategic="0" lcSpeedGain="0" lcKeepRig
             f'departSpeed="max"/>\n' for t in range(0, 120, 8)))
 
 
+def _beside_the_queue(left_turn, tmp_path, others: str) -> dict:
+    """The summary of the ego's run on AB, BC, CD (its plan: lane 1 for the left turn at C)
+    past QUEUE on AB_1, with the vehicles ``others`` too (run folder ``tmp_path/run``)."""
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text('<routes>\n<route id="ab" edges="AB BC CE"/>\n'
+                      f'<route id="ae" edges="AB BC CE"/>\n{QUEUE}{others}</routes>\n')
+    scenario = load_scenario(left_turn, {
+        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 40.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"], "depart": 10.0}})
+    return execute(scenario, tmp_path / "run").summary
+
+
 def test_past_a_queue_that_never_moves_the_ego_changes_into_the_flow_and_back(left_turn,
                                                                               tmp_path):
     """The ego's plan is lane 1 all along (the left turn at C needs it); lane 1 of AB holds
     a standing queue, lane 0 flows: the ego keeps room behind the queue, pulls out into a
     gap of the flow, passes, changes back on BC and turns left."""
-    routes = tmp_path / "queue.rou.xml"
-    routes.write_text('<routes>\n<route id="ab" edges="AB BC CE"/>\n'
-                      f'<route id="ae" edges="AB BC CE"/>\n{QUEUE}{FLOW}</routes>\n')
-    scenario = load_scenario(left_turn, {
-        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 40.0,
-        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"], "depart": 10.0}})
-    summary = execute(scenario, tmp_path / "run").summary
+    summary = _beside_the_queue(left_turn, tmp_path, FLOW)
     assert summary["status"] == "completed" and summary["collisions"] == 0
     assert summary["speed_lane_changes"] == 1 and summary["lane_changes"] == 2  # out, back
     assert summary["ssm_serious_conflicts"] == 0 and summary["rmse_lat_m"] < 0.05
@@ -328,13 +334,7 @@ def test_a_queue_beyond_a_moving_leader_is_seen_and_the_room_kept_to_pull_out(le
     ego stood close behind it once that one had stopped and could not pull out any more
     (barcelona_grid, density 120, seed 6, C1s3: stuck). It keeps the room from where it
     sees the standing queue beyond its leader, pulls out, passes and turns left."""
-    routes = tmp_path / "followed.rou.xml"
-    routes.write_text('<routes>\n<route id="ab" edges="AB BC CE"/>\n'
-                      f'<route id="ae" edges="AB BC CE"/>\n{QUEUE}{FOLLOWED}</routes>\n')
-    scenario = load_scenario(left_turn, {
-        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "stuck_after": 40.0,
-        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"], "depart": 10.0}})
-    summary = execute(scenario, tmp_path / "run").summary
+    summary = _beside_the_queue(left_turn, tmp_path, FOLLOWED)
     assert summary["status"] == "completed" and summary["collisions"] == 0
     assert summary["speed_lane_changes"] == 1 and summary["ssm_serious_conflicts"] == 0
     log = pd.read_csv(tmp_path / "run" / "trajectory.csv")
