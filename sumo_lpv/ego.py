@@ -256,8 +256,8 @@ class EgoDriver(Ego):
         if self.junctions is not None:
             sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
         light = self._signal()
-        traffic = self._traffic(sur, light)
         front, change_wait = self.s + self.front, self._change_wait(sur)
+        traffic = self._traffic(sur, light, change_wait)
         planner.update(self.s, plant.x[3], self._with_room(traffic, sur, front))
         steps = len(inner.log)
         distance = inner.run(steps)
@@ -303,18 +303,19 @@ class EgoDriver(Ego):
         braking = self.speed * self.speed / (2.0 * SWING_OUT_DECEL_SHARE * p.max_decel)
         return min(SWING_OUT_ROOM, max(sur.leader_gap - p.min_gap - braking, 0.0))
 
-    def _traffic(self, sur: Surroundings, light: SignalAhead | None) -> Traffic:
+    def _traffic(self, sur: Surroundings, light: SignalAhead | None,
+                 change_wait: float) -> Traffic:
         """``traffic_of`` with the stop the junctions ahead ask for, or the place to wait
-        for a planned lane change's gap (``_change_wait``), the nearer (the planner stops
-        ``stop_line_margin`` before it: given that much further, the front bumper stops at
-        the stop itself)."""
+        for a planned lane change's gap (``change_wait``, from ``_change_wait``), the nearer
+        (the planner stops ``stop_line_margin`` before it: given that much further, the
+        front bumper stops at the stop itself)."""
         traffic = traffic_of(sur, light)
         front = self.s + self.front
         stop = math.inf
         if self.junctions is not None:
             stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
         return traffic._replace(yield_distance=min(
-            stop - front + self.planner_config.stop_line_margin, self._change_wait(sur)))
+            stop - front + self.planner_config.stop_line_margin, change_wait))
 
     def _change_wait(self, sur: Surroundings) -> float:
         """Metres from the front bumper to where the ego waits for a planned lane change's

@@ -68,7 +68,8 @@ class FleetDriver(EgoDriver):
                                              self._change_side)
         self.light = self._signal()
         self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
-                            self._traffic(self.sur, self.light))
+                            self._traffic(self.sur, self.light,
+                                          self._change_wait(self.sur)))
 
     def place(self, distance: float) -> tuple[bool, bool]:
         """Put the car where its plant is; (passed a red light, off its lane)."""
