@@ -51,8 +51,9 @@ class PlannerConfig:
     max_lateral_accel: float = 1.5  # m/s^2
     max_accel: float = 2.0  # m/s^2 (SUMO's passenger car: 2.6)
     max_decel: float = 3.0  # m/s^2, comfortable braking
-    emergency_decel: float = 6.0  # m/s^2, used only when a leader forces it
+    emergency_decel: float = 6.0  # m/s^2, only when a leader, a red light or a foe forces it
     max_jerk: float = 3.0  # m/s^3
+    emergency_jerk: float = 20.0  # m/s^3, how fast emergency braking builds up
     min_gap: float = 2.5  # m, bumper to bumper when standing behind a leader
     time_headway: float = 1.2  # s
     stop_line_margin: float = 1.5  # m between front bumper and stop line when waiting
@@ -224,6 +225,8 @@ def _validate(s: Scenario, source: str) -> None:
         need(value > 0, f"planner.{f.name}", "> 0", value)
     need(s.planner.emergency_decel >= s.planner.max_decel, "planner.emergency_decel",
          ">= planner.max_decel", s.planner.emergency_decel)
+    need(s.planner.emergency_jerk >= s.planner.max_jerk, "planner.emergency_jerk",
+         ">= planner.max_jerk", s.planner.emergency_jerk)
     need(s.sumo.step_length in (0.1,), "sumo.step_length", "0.1 (the kinematic loop's period)",
          s.sumo.step_length)
     need(s.sumo.backend in ("libsumo", "traci"), "sumo.backend", "libsumo or traci",

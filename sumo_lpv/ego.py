@@ -51,7 +51,8 @@ def planner_limits(p: PlannerConfig, front: float = 0.0) -> PlannerLimits:
     """The planner's limits; the route ends with the front bumper (``front`` m ahead of
     the CoG) END_MARGIN m before the end of the last lane, still on it."""
     speed = SpeedLimits(max_speed=p.max_speed, max_lateral_accel=p.max_lateral_accel,
-                        max_accel=p.max_accel, max_decel=p.max_decel, max_jerk=p.max_jerk)
+                        max_accel=p.max_accel, max_decel=p.max_decel, max_jerk=p.max_jerk,
+                        emergency_jerk=p.emergency_jerk)
     return PlannerLimits(speed=speed, emergency_decel=p.emergency_decel, min_gap=p.min_gap,
                          time_headway=p.time_headway, stop_line_margin=p.stop_line_margin,
                          horizon=p.horizon, end_margin=front + END_MARGIN)
@@ -135,7 +136,6 @@ class Ego(ABC):
         self.planner: LocalPlanner | None = None
         self.s = 0.0  # m, arc length of the CoG on the path
         self.speed = 0.0  # m/s, as last placed or reported
-        self._light: SignalAhead | None = None
 
     @property
     def finished(self) -> bool:
@@ -161,13 +161,12 @@ class Ego(ABC):
         return self.path.label(self.s)
 
     def _record(self, rows: list[tuple], distance: float, light: SignalAhead | None,
-                sur: Surroundings, yield_distance: float = float("inf"),
+                sur: Surroundings, passed_red: bool, yield_distance: float = float("inf"),
                 change_wait: float = float("inf")) -> StepRecord:
-        """The step's record; remembers ``light`` for the next red-light check
-        (``yield_distance``: m from the front bumper to where a junction or a planned lane
-        change's wait stops it; ``change_wait``: that to the lane change's wait)."""
-        passed_red = ran_red(self.backend, self._light, self.s + self.front)
-        self._light = light
+        """The step's record (``light``: the signal ahead seen at the step's start;
+        ``passed_red``: from ``ran_red``; ``yield_distance``: m from the front bumper to
+        where a junction or a planned lane change's wait stops it; ``change_wait``: that to
+        the lane change's wait)."""
         no_lane = sur.lane_index < 0
         offset = 0.0 if no_lane else abs(sur.lateral_offset)
         off_lane = offset > OFF_LANE and not sur.edge.startswith(":")
@@ -191,6 +190,12 @@ def traffic_of(sur: Surroundings, light: SignalAhead | None,
 
 class EgoDriver(Ego):
     """Drives vehicle ``vehicle_id`` along ``path`` with ``controller`` and a plant."""
+
+    # what ``plan`` saw for the step that ``place`` ends
+    sur: Surroundings
+    light: SignalAhead | None
+    traffic: Traffic
+    _wait: float  # m to a planned lane change's wait (``_change_wait``)
 
     def __init__(self, backend: SumoBackend, vehicle_id: str, path: ReferencePath,
                  controller: Controller, params: VehicleParams, planner: PlannerConfig,
@@ -247,20 +252,11 @@ class EgoDriver(Ego):
     def step(self, sim_time: float, dt: float) -> StepRecord:
         """One SUMO step of ``dt`` s from ``sim_time``; call it before stepping SUMO."""
         if self.planner is None:
-            planner, plant, inner = self.start(dt)
-        else:
-            planner, plant, inner = self.planner, self.plant, self.inner
-        backend, path = self.backend, self.path
-        sur = backend.surroundings(self.vehicle_id, self.planner_config.horizon,
-                                   self._change_side)
-        if self.junctions is not None:
-            sur = self.junctions.with_leader_in_junction(self.s + self.front, sur)
-        light = self._signal()
-        front, change_wait = self.s + self.front, self._change_wait(sur)
-        traffic = self._traffic(sur, light, change_wait)
-        planner.update(self.s, plant.x[3], self._with_room(traffic, sur, front))
-        steps = len(inner.log)
-        distance = inner.run(steps)
+            self.start(dt)
+        self.plan()
+        inner = self.inner
+        distance = inner.run(len(inner.log))
+        sur, light = self.sur, self.light
         context = (sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
                    light.state if light else "")
         if self.log_inner:
@@ -269,16 +265,41 @@ class EgoDriver(Ego):
                     for k, values in enumerate(inner.log.tolist())]
         else:
             rows = [(sim_time, *inner.log[0].tolist(), *context)]
-        x, y, yaw, speed = plant.x[:4].tolist()
-        self.s = s = path.project(x, y, self.s)
+        return self.place(sim_time, dt, distance, rows)
+
+    def plan(self) -> None:
+        """What SUMO reports around the car, the signal ahead and the planner's update for
+        the coming step (kept in ``sur``, ``light`` and ``traffic`` for ``place``)."""
+        sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon,
+                                        self._change_side)
+        front = self.s + self.front
+        if self.junctions is not None:
+            sur = self.junctions.with_leader_in_junction(front, sur)
+        self.sur, self.light = sur, self._signal()
+        self._wait = self._change_wait(sur)
+        self.traffic = self._traffic(sur, self.light, self._wait)
+        self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
+                            self._with_room(self.traffic, sur, front))
+
+    def place(self, sim_time: float, dt: float, distance: float,
+              rows: list[tuple] | None = None) -> StepRecord:
+        """Put the car where its plant is once the inner loop has driven ``distance`` m
+        of the step of ``dt`` s from ``sim_time`` planned by ``plan``; then the lane plan's
+        next change, and the step's record (with the trajectory ``rows``)."""
+        sur, light, traffic = self.sur, self.light, self.traffic
+        front = self.s + self.front  # where it was planned from
+        x, y, yaw, speed = self.plant.x[:4].tolist()
+        self.s = s = self.path.project(x, y, self.s)
         self.speed = speed
-        edge, lane = path.label(s)
+        edge, lane = self.path.label(s)
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
-        backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
+        self.backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
         if self.lanes is not None:
             self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane,
                               front)
-        return self._record(rows, distance, light, sur, traffic.yield_distance, change_wait)
+        return self._record(rows or [], distance, light, sur,
+                            ran_red(self.backend, light, s + self.front),
+                            traffic.yield_distance, self._wait)
 
     def _with_room(self, traffic: Traffic, sur: Surroundings, front: float) -> Traffic:
         """``traffic`` for the planner where the ego keeps the room to swing out
@@ -496,8 +517,11 @@ def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float,
 
 def ran_red(backend: SumoBackend, before: SignalAhead | None, s_front: float) -> bool:
     """The front bumper (now at arc length ``s_front`` [m]) crossed the stop line of
-    ``before`` during the last step while its link was red both at the last look and now
-    (a car that starts as it turns green is not counted)."""
+    ``before``, the signal ahead seen before the car moved, while its link was red both
+    then and now (a car that starts as it turns green is not counted). A plant-driven car
+    moves after its look in the same step, so ``before`` is that step's look; a
+    SUMO-driven one moved in SUMO's last step, so it is the last step's look. (A look
+    one step older counted every crossing twice.)"""
     if before is None or s_front <= before.line.s:
         return False
     return (before.state in "rR"
@@ -515,6 +539,8 @@ class SumoDrivenEgo(Ego):
         super().__init__(backend, vehicle_id, path, params, planner, body)
         self.inner_sample_time = inner_sample_time
         self._yaw: float | None = None
+        # the signal ahead at the last step's look: SUMO has moved the car since
+        self._light: SignalAhead | None = None
 
     def step(self, sim_time: float, dt: float) -> StepRecord:
         x, y, yaw, speed = self.backend.pose(self.vehicle_id)
@@ -536,4 +562,6 @@ class SumoDrivenEgo(Ego):
                ref.y, ref.yaw, ref.speed, ref.yaw_rate, *body_frame_errors(x, y, yaw, ref),
                sur.edge, sur.lane_index, sur.leader_id, sur.leader_gap,
                light.state if light else "")
-        return self._record([row], max(self.s - previous, 0.0), light, sur)
+        passed_red = ran_red(self.backend, self._light, self.s + self.front)
+        self._light = light
+        return self._record([row], max(self.s - previous, 0.0), light, sur, passed_red)

@@ -36,7 +36,7 @@ from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.control.registry import make_controller
 from sumo_lpv.ego import EgoDriver, reference_path
 from sumo_lpv.fleet_loop import FleetLoop, cascade_loop
-from sumo_lpv.sumo.backend import SumoBackend, Surroundings
+from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.fleet_sumo import FleetSumo
 from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 
@@ -50,10 +50,9 @@ def chosen(vehicle_id: str, seed: int, share: float) -> bool:
 
 
 class FleetDriver(EgoDriver):
-    """One fleet vehicle: ``EgoDriver.step`` split at the inner loop into ``plan`` and
-    ``place``, so that the fleet's inner loops can run together in between."""
+    """One fleet vehicle: an ``EgoDriver`` that takes over a car SUMO inserted, and whose
+    step the fleet runs in three parts (``plan``, the fleet's inner loops, ``place``)."""
 
-    sur: Surroundings
     slot: int = -1  # its slot in the FleetLoop, -1 when its InnerLoop runs it
 
     def join(self, dt: float, speed: float) -> None:
@@ -61,27 +60,6 @@ class FleetDriver(EgoDriver):
         self.start(dt)
         self.plant.x[3] = speed
         self.planner.car[1] = speed  # type: ignore[union-attr]
-
-    def plan(self) -> None:
-        """Surroundings, signal ahead and the planner's update for the coming step."""
-        self.sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon,
-                                             self._change_side)
-        self.light = self._signal()
-        self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
-                            self._traffic(self.sur, self.light,
-                                          self._change_wait(self.sur)))
-
-    def place(self, distance: float) -> tuple[bool, bool]:
-        """Put the car where its plant is; (passed a red light, off its lane)."""
-        x, y, yaw, speed = self.plant.x[:4].tolist()
-        self.s = s = self.path.project(x, y, self.s)
-        self.speed = speed
-        edge, lane = self.path.label(s)
-        sur = self.sur
-        self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
-        self.backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
-        record = self._record([], distance, self.light, sur)
-        return record.passed_red, record.off_lane
 
 
 @dataclass
@@ -154,10 +132,10 @@ class Fleet:
                                     sur.leader_gap))
             self.log.ids.append(driver.vehicle_id)
             self.log.time.append(sim_time)
-            passed_red, off_lane = driver.place(distance)
+            record = driver.place(sim_time, dt, distance)
             member.distance += distance
-            member.red_light_violations += passed_red
-            member.off_lane_steps += off_lane
+            member.red_light_violations += record.passed_red
+            member.off_lane_steps += record.off_lane
 
     def _update_members(self, sim_time: float, dt: float) -> None:
         if self.sumo is None:

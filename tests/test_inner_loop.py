@@ -23,7 +23,7 @@ from sumo_lpv.planning.local_planner import (
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.synthetic import paper_circuit
-from sumo_lpv.vehicle import BicyclePlant, VehicleState
+from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleState
 
 
 def _setup():
@@ -128,3 +128,35 @@ def test_planner_stops_for_a_red_light_ahead(gap):
     assert planner.target[2] == pytest.approx(50.0 + 40.0 - planner.limits.stop_line_margin)
     planner.update(50.0, 6.0, Traffic(leader_gap=gap, leader_speed=6.0))
     assert planner.target[2] == pytest.approx(planner.end)
+
+
+def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():
+    """SUMO inserts a car as fast as its driver can still stop for a red light ahead at
+    4.5 m/s^2 without a jerk limit (departSpeed="max"); the planner, braking at up to
+    emergency_decel with emergency_jerk, and the cascade stop the plant before the line.
+    With the comfortable jerk's ramp it crossed (18 fleet cars of one density-40 run)."""
+    controller = LPVCascade()
+    params = controller.params
+    front = BodyGeometry().cog_to_front(params)
+    n = 201
+    path = ReferencePath(np.column_stack([np.linspace(0.0, 200.0, n), np.zeros(n)]),
+                         np.full(n, 13.89), ("e",) * n, (0,) * n)
+    planner = LocalPlanner(path, planner_limits(PlannerConfig(), front),
+                           SteadySlip.of(params), controller.sample_time_s, s0=20.0)
+    speed = 9.86  # m/s, as SUMO inserted such cars on barcelona_grid's 16 m edges
+    line = 20.0 + front + speed * speed / (2.0 * 4.5)  # m, the stop line's arc length
+    plant = BicyclePlant(params, VehicleState(20.0, 0.0, 0.0, speed))
+    controller.follow(path.path)
+    controller.reset(plant.state)
+    planner.car[:] = (20.0, speed, 0.0)
+    inner = InnerLoop(planner, controller, plant, 10)
+    s, fronts = 20.0, []
+    for _ in range(60):  # 6 s
+        planner.update(s, float(plant.x[3]), Traffic(
+            leader_gap=float("inf"), leader_speed=0.0, light_distance=line - s - front,
+            light_state="r", light_id="J"))
+        inner.run(10)
+        s = path.project(plant.x[0], plant.x[1], s)
+        fronts.append(s + front)
+    assert plant.x[3] < 0.05  # it stands ...
+    assert max(fronts) < line  # ... before the line

@@ -193,6 +193,41 @@ def test_red_light_stop_wait_and_go(networks, tmp_path):
     assert front.max() > stop_line + 50  # and went on when green
 
 
+def test_a_red_light_run_is_counted_once(networks):
+    """The light at B turns red without amber when the ego is 4 m before its stop line at
+    speed: it cannot stop, crosses once, and that is one violation, in the step it crossed
+    (a look one step old counted it twice)."""
+    import libsumo
+
+    import sumo_lpv
+    from sumo_lpv.sumo.binaries import binary
+
+    libsumo.start([str(binary("sumo")), "-n", str(networks["signalled"]), "--step-length",
+                   "0.1", "--no-step-log"])
+    try:
+        libsumo.trafficlight.setRedYellowGreenState("B", "G")
+        libsumo.route.add("mine", ["AB", "BC"])
+        libsumo.vehicle.add("veh0", "mine", depart="now")
+        libsumo.simulationStep()
+        ego = sumo_lpv.attach(libsumo, "veh0")
+        (line,) = ego.driver.path.stop_lines
+        violations, turned = [], False
+        while ego.driver.s + ego.driver.front < line.s + 20.0:
+            assert libsumo.simulation.getTime() < 60.0
+            libsumo.simulationStep()
+            before = ego.driver.s + ego.driver.front
+            if ego.step().passed_red:
+                violations.append((before, ego.driver.s + ego.driver.front))
+            if not turned and ego.driver.s + ego.driver.front > line.s - 4.0:
+                assert ego.driver.speed > 5.0
+                libsumo.trafficlight.setRedYellowGreenState("B", "r")
+                turned = True
+        assert len(violations) == 1
+        assert violations[0][0] <= line.s < violations[0][1]
+    finally:
+        libsumo.close()
+
+
 def test_grid_with_traffic_completes_without_collision_and_repeats(networks, tmp_path):
     first, _ = run(networks["grid3"], tmp_path / "a", density=40.0, seed=7, duration=400.0)
     assert first["route_completed"] and first["collisions"] == 0

@@ -19,6 +19,7 @@ class SpeedLimits(NamedTuple):
     max_accel: float = 1.0  # m/s^2
     max_decel: float = 1.5  # m/s^2, the envelope is planned with 80 % of it
     max_jerk: float = 1.5  # m/s^3
+    emergency_jerk: float = 20.0  # m/s^3, when braking beyond max_decel
     speed_gain: float = 1.5  # 1/s, how fast the profile closes on the envelope
 
 
@@ -74,7 +75,11 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     ``STOP_ENGAGE`` of the braking limit, that deceleration is used instead (or less
     acceleration, never more), so the car glides to rest at the point instead of speeding
     towards it and braking late. ``decel`` [m/s^2] bounds the braking: ``limits.max_decel``,
-    or more in an emergency.
+    or more in an emergency, where the braking also builds up at ``limits.emergency_jerk``:
+    SUMO inserts cars as fast as its driver can still stop for a red light at 4.5 m/s^2
+    without a jerk limit, which the comfortable jerk's ramp (1 s to 3 m/s^2) cannot
+    match (barcelona_grid, density 40, a fleet of share 1.0: 18 cars inserted on 16 m
+    edges ran the red light they joined in front of).
     """
     if a_env < 0.0 and v_env > 1e-3:
         a_env *= min(v / v_env, 1.0)
@@ -82,7 +87,7 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     if rest > 1e-6 and v * v / (2.0 * rest) >= STOP_ENGAGE * limits.max_decel:
         a_des = min(a_des, -v * v / (2.0 * rest))
     a_des = min(max(a_des, -decel), limits.max_accel)
-    step = limits.max_jerk * dt
+    step = (limits.max_jerk if decel <= limits.max_decel else limits.emergency_jerk) * dt
     a += min(max(a_des - a, -step), step)
     v_next = v + a * dt
     if v_next <= 0.0 or (rest < 0.01 and v_next < 0.05):  # rest rather than reverse
