@@ -238,3 +238,24 @@ def left_turn_after_chamfer(folder: Path) -> Path:
                                       ("X", "D", 1), ("X", "E", 2)))
     return _netconvert(folder, "left_turn_after_chamfer", nodes, edges,
                        "--no-turnarounds", "true")
+
+
+def crossroads_behind_a_junction(folder: Path) -> Path:
+    """``crossroads`` whose oncoming arm comes through a second junction X 16 m east of C
+    (as a city grid's junction before an avenue's): E->X (200 m), X->C (16 m), a minor road
+    S2->X joining at X."""
+    arms = (("W", -200, 0), ("N", 0, 200), ("S", 0, -200), ("X", 16, 0), ("E", 216, 0),
+            ("S2", 16, -150))
+    nodes = '<node id="C" x="0" y="0" type="priority"/>\n' + "\n".join(
+        f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in arms)
+
+    def edge(a: str, b: str, major: bool) -> str:
+        return (f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="1" speed="13.89"'
+                f' priority="{2 if major else 1}"/>')
+
+    pairs = [("W", "C", True), ("C", "W", True), ("X", "C", True), ("C", "X", True),
+             ("E", "X", True), ("X", "E", True), ("N", "C", False), ("C", "N", False),
+             ("S", "C", False), ("C", "S", False), ("S2", "X", False)]
+    edges = "\n".join(edge(a, b, major) for a, b, major in pairs)
+    return _netconvert(folder, "crossroads_behind_a_junction", nodes, edges,
+                       "--no-turnarounds", "true")

@@ -229,3 +229,35 @@ def test_on_the_priority_road_the_ego_waits_for_a_foe_that_does_not_yield(crossr
     # it crossed only after the last foe: the flow's last car departs at 24 s, 200 m away
     crossed = rows[np.argmax(rows[:, 1] > 0.0), 0]
     assert crossed > 24.0 + 200.0 / LANE_SPEED
+
+
+def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
+    """The oncoming link's foes of a left turn are watched on its incoming lane, on the
+    internal lanes of the junction before it and on the lanes before that one, back to
+    WATCH_DISTANCE m, each at its distance to the area (a car inside that junction was
+    unseen)."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.junctions import WATCH_DISTANCE, crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.crossroads_behind_a_junction(tmp_path))
+    path = reference_path(net, ["WC", "CN"], VehicleParams(), PlannerConfig())
+    (crossing,) = crossings(net, path, 1.6)
+    oncoming = [c for c in crossing.conflicts
+                if any(w.lane == "XC_0" for w in c.watches)]
+    assert oncoming
+    for conflict in oncoming:
+        by_lane = {w.lane: w for w in conflict.watches}
+        (to,) = by_lane["XC_0"].then
+        after_x = by_lane["XC_0"].offset + net.getLane("XC_0").getLength()
+        inside = [by_lane[lane] for lane in by_lane if lane.startswith(":X_")]
+        assert inside  # the junction before the link
+        for watch in inside:
+            assert watch.then == ("XC", to)
+            assert after_x - 1e-6 <= watch.offset < by_lane["EX_0"].offset
+        assert by_lane["EX_0"].then == ("XC", to)
+        assert by_lane["EX_0"].offset + net.getLane("EX_0").getLength() >= WATCH_DISTANCE

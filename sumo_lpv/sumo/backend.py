@@ -80,6 +80,7 @@ MATCH_RADIUS = 10.0
 NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0)
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
+NEXT_EDGES = 3  # edges of a lane's vehicles' routes read ahead (junction foes' ways)
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
 
 
@@ -105,7 +106,7 @@ class LaneVehicle(NamedTuple):
     accel: float  # m/s^2
     length: float  # m
     width: float  # m
-    next_edges: tuple[str, ...]  # the next two edges of its route
+    next_edges: tuple[str, ...]  # the next NEXT_EDGES edges of its route
 
 
 class NeighbourLane(NamedTuple):
@@ -513,7 +514,7 @@ class ApiBackend:
             found.append(LaneVehicle(other, length - float(v.getLanePosition(other)),
                                      float(v.getSpeed(other)), float(v.getAcceleration(other)),
                                      float(v.getLength(other)), float(v.getWidth(other)),
-                                     tuple(route[k + 1:k + 3])))
+                                     tuple(route[k + 1:k + 1 + NEXT_EDGES])))
         return found
 
     def link_state(self, tls_id: str, link_index: int) -> str:
