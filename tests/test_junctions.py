@@ -233,14 +233,13 @@ def test_on_the_priority_road_the_ego_waits_for_a_foe_that_does_not_yield(crossr
 
 def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
     """The oncoming link's foes of a left turn are watched on its incoming lane, on the
-    internal lanes of the junction before it and on the lanes before that one, back to
-    WATCH_DISTANCE m, each at its distance to the area (a car inside that junction was
-    unseen)."""
+    internal lanes of the junction before it and on the lanes into that junction, each at
+    its distance to the area (a car inside that junction was unseen)."""
     import sumo_networks
 
     from sumo_lpv.config import PlannerConfig
     from sumo_lpv.ego import reference_path
-    from sumo_lpv.sumo.junctions import WATCH_DISTANCE, crossings
+    from sumo_lpv.sumo.junctions import crossings
     from sumo_lpv.sumo.network import read_net
     from sumo_lpv.vehicle import VehicleParams
 
@@ -260,4 +259,4 @@ def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
             assert watch.then == ("XC", to)
             assert after_x - 1e-6 <= watch.offset < by_lane["EX_0"].offset
         assert by_lane["EX_0"].then == ("XC", to)
-        assert by_lane["EX_0"].offset + net.getLane("EX_0").getLength() >= WATCH_DISTANCE
+        assert by_lane["S2X_0"].then == ("XC", to)  # the side road into X

@@ -80,7 +80,7 @@ MATCH_RADIUS = 10.0
 NEIGHBOUR_LEADERS_LEFT = 2  # getNeighbors mode bits: leaders (2) on the left (0)
 NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
-NEXT_EDGES = 3  # edges of a lane's vehicles' routes read ahead (junction foes' ways)
+NEXT_EDGES = 2  # edges of a lane's vehicles' routes read ahead (junction foes' ways)
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
 
 

@@ -29,13 +29,12 @@ import shapely
 
 from sumo_lpv.planning.junction import Approach, Area, Foe
 from sumo_lpv.planning.reference_path import ReferencePath
-from sumo_lpv.sumo.backend import NEXT_EDGES, SumoBackend
+from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.network import via_lanes
 
 STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
 LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
 SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is ahead of it
-WATCH_DISTANCE = 120.0  # m before a conflict area watched for its foes (8 s at 54 km/h)
 
 
 class Watch(NamedTuple):
@@ -162,35 +161,30 @@ def _conflict(net, node, ego, foe, points, s: np.ndarray, ego_width: float) -> C
 
 
 def _upstream(net, lane, offset: float, then: tuple[str, ...]) -> list[Watch]:
-    """The lanes from which cars reach ``lane`` (``offset`` m from its end to the area;
-    ``then``: the edges a car before it takes next, ``lane``'s own first, up to
-    NEXT_EDGES), back to WATCH_DISTANCE m before the area: the
-    lanes before it and the internal lanes of the junction between, where a car crossing
-    that junction would otherwise be unseen. On barcelona_grid, whose grid junctions lie
-    16 m before the Diagonal's, a left-turner on the Diagonal's junction started from its
-    internal stop while the oncoming car was inside the grid junction, 32 m from the area,
-    and was hit (a fleet of share 1.0, density 40, 371 s)."""
+    """Where cars come from onto the foe's incoming ``lane`` (``offset`` m from its end to
+    the area; ``then``: the edges they take next, ``lane``'s own first): the internal lanes
+    of the junction before it, where a car crossing that junction would otherwise be
+    unseen, and the lanes into that junction, each at its distance to the area. On
+    barcelona_grid, whose grid junctions lie 16 m before the Diagonal's, a left-turner on
+    the Diagonal's junction started from its internal stop while the oncoming car was
+    inside the grid junction, 32 m from the area, and was hit (a fleet of share 1.0,
+    density 40, 371 s). One junction back only: a route's neighbourhood
+    (``net_file.RoutingGraph.neighbourhood``) holds those junctions whole, not the ones
+    beyond."""
     found: list[Watch] = []
-    todo, seen = [(lane, offset, then)], {lane.getID()}
-    while todo:
-        lane, offset, then = todo.pop()
-        at_start = offset + lane.getLength()
-        if at_start >= WATCH_DISTANCE:
+    at_start = offset + lane.getLength()
+    for conn in lane.getIncomingConnections():
+        up = conn.getFromLane()
+        if up.getID().startswith(":"):
             continue
-        for conn in lane.getIncomingConnections():
-            up = conn.getFromLane()
-            if up.getID() in seen or up.getID().startswith(":"):
-                continue
-            seen.add(up.getID())
-            vias = via_lanes(net, conn)
-            reach = at_start
-            for via in reversed(vias):
-                found.append(Watch(via.getID(), reach, then))
-                reach += via.getLength()
-            if not vias:
-                reach += math.dist(up.getShape()[-1], lane.getShape()[0])
-            found.append(Watch(up.getID(), reach, then))
-            todo.append((up, reach, (up.getEdge().getID(), *then)[:NEXT_EDGES]))
+        vias = via_lanes(net, conn)
+        reach = at_start
+        for via in reversed(vias):
+            found.append(Watch(via.getID(), reach, then))
+            reach += via.getLength()
+        if not vias:
+            reach += math.dist(up.getShape()[-1], lane.getShape()[0])
+        found.append(Watch(up.getID(), reach, then))
     return found
 
 
