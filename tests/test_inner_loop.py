@@ -134,7 +134,7 @@ def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():
     """SUMO inserts a car as fast as its driver can still stop for a red light ahead at
     4.5 m/s^2 without a jerk limit (departSpeed="max"); the planner, braking at up to
     emergency_decel with emergency_jerk, and the cascade stop the plant before the line.
-    With the comfortable jerk's ramp it crossed (18 fleet cars of one density-40 run)."""
+    With the comfortable jerk's ramp it crossed (17 fleet cars of one density-40 run)."""
     controller = LPVCascade()
     params = controller.params
     front = BodyGeometry().cog_to_front(params)

@@ -78,7 +78,7 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     or more in an emergency, where the braking also builds up at ``limits.emergency_jerk``:
     SUMO inserts cars as fast as its driver can still stop for a red light at 4.5 m/s^2
     without a jerk limit, which the comfortable jerk's ramp (1 s to 3 m/s^2) cannot
-    match (barcelona_grid, density 40, a fleet of share 1.0: 18 cars inserted on 16 m
+    match (barcelona_grid, density 40, a fleet of share 1.0: 17 cars inserted on 16 m
     edges ran the red light they joined in front of).
     """
     if a_env < 0.0 and v_env > 1e-3:
