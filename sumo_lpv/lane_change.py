@@ -56,6 +56,8 @@ the new lane over ``change_length`` metres, then the new lane plan; no lateral j
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
@@ -295,12 +297,18 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
     room = None  # the target's, less how far the blend still is from it (either side)
     if target.room is not None:
         aside = np.concatenate(((1 - w[:, 0]) * np.hypot(*(old - new).T), np.zeros(len(u) - rest)))
-        room = np.clip(target.room[index] - aside[:, None], 0.0, None)
+        room = partial(_room_beside, target.room, index, aside)
     tail = ReferencePath(np.vstack(((1 - w) * old + w * new, pts[rest:])),
                          target.speed_limits[index], tuple(edges),
                          tuple(target.lanes[i] for i in index), signals, target.lights,
                          smoothing=smoothing, max_curvature=max_curvature, room=room)
     return path.joined(s_join, tail)
+
+
+def _room_beside(room: Callable[[], np.ndarray], index: np.ndarray,
+                 aside: np.ndarray) -> np.ndarray:
+    """(N, 2) m: ``room()`` at the points ``index``, less ``aside`` (m) on either side."""
+    return np.clip(room()[index] - aside[:, None], 0.0, None)
 
 
 class PlannedChange(NamedTuple):

@@ -140,8 +140,9 @@ def test_two_by_two_study_over_fleet_share_runs_and_reports(networks, tmp_path):
 
 def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
     """With the fleet's lane index every lane's vehicles (IDs, in SUMO's order) are the
-    lane's own at every step, empty lanes included; a vehicle removed between steps is
-    gone from the next read (``refresh``)."""
+    lane's own at every step, empty lanes included, and a lane said to hold no vehicle
+    (``may_hold_vehicles``) holds none; a vehicle removed between steps is gone from the
+    next read (``refresh``)."""
     scenario = load_scenario(networks["grid3"], {"density": 60.0, "seed": 3})
     routes = random_traffic(scenario.network, tmp_path, 60.0, 3, 60.0)
     backend = ApiBackend("libsumo")
@@ -150,14 +151,19 @@ def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
     try:
         backend.index_lanes()
         lanes = backend.api.lane.getIDList()
-        occupied = 0
+        occupied = known_empty = 0
         for _ in range(400):
             backend.step()
             for lane in lanes:
                 ids = [v.vehicle_id for v in backend.lane_vehicles(lane)]
                 assert ids == list(backend.api.lane.getLastStepVehicleIDs(lane))
+                said_empty = not backend.may_hold_vehicles(frozenset((lane,)))
+                assert not (said_empty and ids)
                 occupied += bool(ids)
+                known_empty += said_empty
+            assert not backend.may_hold_vehicles(frozenset())
         assert occupied > 1000  # the check saw traffic
+        assert known_empty > 0.5 * 400 * len(lanes)  # most lanes are empty, and known to be
         lane = next(lane for lane in lanes if backend.lane_vehicles(lane))
         gone = backend.lane_vehicles(lane)[0].vehicle_id
         FleetSumo(backend).remove(gone)

@@ -106,6 +106,23 @@ def test_a_routes_neighbourhood_gives_what_the_whole_network_gives(where, spider
                for watch in conflict.watches)
 
 
+def test_a_paths_crossings_do_not_depend_on_the_paths_seen_before():
+    """The junctions' links are worked out once per network and kept for every path
+    (``sumo.junctions._links``): a path's crossings after those of other paths through
+    the same junctions are those of the path on a network read afresh."""
+    seen, fresh = read_net(BARCELONA / "barcelona_grid.net.xml"), read_net(
+        BARCELONA / "barcelona_grid.net.xml")
+    params, planner = VehicleParams(), PlannerConfig()
+    routes = [random_route(seen, np.random.default_rng(seed), 800.0) for seed in range(6)]
+    before = {crossing.key.split("@")[0] for route in routes[1:]
+              for crossing in crossings(seen, reference_path(seen, route, params, planner),
+                                        EGO_WIDTH)}
+    after = crossings(seen, reference_path(seen, routes[0], params, planner), EGO_WIDTH)
+    alone = crossings(fresh, reference_path(fresh, routes[0], params, planner), EGO_WIDTH)
+    assert {crossing.key.split("@")[0] for crossing in after} & before  # junctions shared
+    assert len(after) > 3 and _plain(tuple(after)) == _plain(tuple(alone))
+
+
 def test_a_gzipped_network_reads_as_the_plain_one(tmp_path):
     plain = BARCELONA / "barcelona_grid.net.xml"
     packed = tmp_path / "barcelona_grid.net.xml.gz"

@@ -155,6 +155,8 @@ def will_stop(foe: Foe) -> bool:
 
 def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
     """No counting foe occupies ``area`` within GAP_MARGIN of the ego's passage."""
+    if not area.foes:
+        return True
     t_in, t_out = ego_window(ego, area, go)
     for foe in area.foes:
         if will_stop(foe):

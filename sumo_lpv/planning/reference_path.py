@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -77,11 +78,12 @@ class ReferencePath:
                  lanes: tuple[int, ...], signals: tuple[int, ...] | None = None,
                  lights: tuple[tuple[str, int], ...] = (), smoothing: float = 2.0,
                  max_curvature: float = float("inf"), spacing: float = 0.25,
-                 room: np.ndarray | None = None) -> None:
+                 room: Callable[[], np.ndarray] | None = None) -> None:
         """``signals`` (per point) index ``lights`` (signal ID, link index) from each stop
-        line on, -1 elsewhere. ``room`` (per point, left and right, m): how far the road of
-        the ego's direction reaches beside the point, the width a sharp corner is rounded
-        in (``_least_offset``); None: no room, corners are only smoothed."""
+        line on, -1 elsewhere. ``room`` gives (per point, left and right, m) how far the road
+        of the ego's direction reaches beside the point, the width a sharp corner is
+        rounded in (``_least_offset``); called only when a corner needs it; None: no room,
+        corners are only smoothed."""
         pts = np.asarray(points, dtype=float)
         seg_all = np.hypot(*np.diff(pts, axis=0).T)
         s_all = np.concatenate(([0.0], np.cumsum(seg_all)))  # of every point given
@@ -96,7 +98,7 @@ class ReferencePath:
         xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         cut = np.hypot(xs - x, ys - y)
         if cut.max() > CORNER_CUT and room is not None:  # round them within the road
-            width = np.asarray(room, dtype=float)[keep]
+            width = np.asarray(room(), dtype=float)[keep]
             road = np.column_stack([np.interp(s, s_raw, side) for side in width.T])
             x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature,
                                   road)

@@ -186,6 +186,10 @@ class SumoBackend(Protocol):
     def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
         """The vehicles on a lane now."""
 
+    def may_hold_vehicles(self, lanes: frozenset[str]) -> bool:
+        """False when none of the lanes holds a vehicle now, known without asking about
+        each (``index_lanes``); True otherwise."""
+
     def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
         """The lanes left and right of the vehicle's lane on its edge (none in junctions)."""
 
@@ -494,6 +498,9 @@ class ApiBackend:
             empty = self._index_lanes and lane_id not in self._occupied_lanes()
             found = self._on_lanes[lane_id] = [] if empty else self._read_lane(lane_id)
         return found
+
+    def may_hold_vehicles(self, lanes: frozenset[str]) -> bool:
+        return not (self._index_lanes and lanes.isdisjoint(self._occupied_lanes()))
 
     def _occupied_lanes(self) -> set[str]:
         """The lanes holding a vehicle now (a vehicle is on the lane of its front bumper,

@@ -22,6 +22,7 @@ when its route takes it over that link.
 from __future__ import annotations
 
 import math
+import weakref
 from typing import NamedTuple
 
 import numpy as np
@@ -56,6 +57,7 @@ class Conflict(NamedTuple):
     lane_speed: float  # m/s, of the foe's incoming lane
     signal: tuple[str, int] | None  # the foe link's (signal, link index)
     foe_yields: bool  # by the junction's response bits, signals aside
+    lanes: frozenset[str]  # of the watches
 
 
 class SharedStart(NamedTuple):
@@ -82,10 +84,12 @@ class Crossing(NamedTuple):
     conflicts: tuple[Conflict, ...]
     stops: tuple[float, ...] = ()
     shared_start: tuple[SharedStart, ...] = ()
+    shared_lanes: frozenset[str] = frozenset()  # the internal lanes of ``shared_start``
 
 
 def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
-    """The junctions of ``path`` with their conflict areas (sumolib network ``net``)."""
+    """The junctions of ``path`` with their conflict areas (sumolib network ``net``; what
+    does not depend on the path is worked out once per junction, ``_links``)."""
     s = path.path.s
     labels = [path.label(float(v)) for v in s]
     inside = np.array([edge.startswith(":") for edge, _ in labels])
@@ -111,58 +115,176 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     """The junction whose internal lanes the path points k..j-1 follow."""
     node = net.getEdge(labels[k - 1][0]).getToNode()
     via = "{}_{}".format(*labels[k])
-    conns = node.getConnections()
-    ego = next((c for c in conns if c.getViaLaneID() == via), None)
-    if ego is None or not node.hasFoes():
+    links = _links(net, node)
+    ego = links.by_via.get(via)
+    if ego is None or not links.has_foes:
         return None
-    ego_index = node.getLinkIndex(ego)
     xy = np.column_stack((path.path.x[k:j], path.path.y[k:j]))
     points = shapely.points(xy)
     s = path.path.s[k:j]
     conflicts = []
-    for foe in conns:
-        index = node.getLinkIndex(foe)
-        if index < 0 or not foe.getViaLaneID() or not node.areFoes(ego_index, index):
-            continue
-        conflict = _conflict(net, node, ego, foe, points, s, ego_width)
+    for foe, yields in links.foes_of(ego):
+        conflict = _conflict(links.side(net, foe), yields, points, s, ego_width)
         if conflict is not None:
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
     splits = [float(s[i]) for i in range(1, j - k) if labels[k + i] != labels[k + i - 1]]
     through = shapely.LineString(np.column_stack((path.path.x[k - 1:j + 1],
                                                   path.path.y[k - 1:j + 1])))
-    shared = tuple(_shared_start(net, c, through, entry) for c in conns
-                   if c.getFromLane() == ego.getFromLane() and c.getViaLaneID())
+    shared = tuple(_shared_start(links.line(net, c), through, entry)
+                   for c in links.leaving(ego.getFromLane()))
     return Crossing(f"{node.getID()}@{entry:.0f}", entry, exit_, _signal(ego),
-                    tuple(conflicts), tuple(splits), shared)
+                    tuple(conflicts), tuple(splits), shared,
+                    frozenset(lane for link in shared for lane in link.lanes))
 
 
-def _conflict(net, node, ego, foe, points, s: np.ndarray, ego_width: float) -> Conflict | None:
-    lanes = via_lanes(net, foe)
-    line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
-    width = lanes[0].getWidth()
-    near = shapely.distance(points, line) < 0.5 * (ego_width + width)
+class _LinkLine(NamedTuple):
+    """A link's internal lanes as one line: their IDs, where each ends along the line (m,
+    by SUMO's lane lengths, and by the drawn shapes), and points every LINK_STEP m."""
+
+    lanes: tuple[str, ...]
+    ends: tuple[float, ...]
+    drawn_ends: tuple[float, ...]
+    line: shapely.LineString
+    width: float  # m, of its first internal lane
+    points: np.ndarray  # shapely points
+
+
+class _Feeder(NamedTuple):
+    """A way onto a foe's incoming lane (``_upstream``): the internal lanes of the junction
+    before it, last first, with their lengths (m), the lane into that junction, and the
+    gap between that lane's end and the incoming lane's start where there is no internal
+    lane (m)."""
+
+    vias: tuple[tuple[str, float], ...]
+    lane: str
+    gap: float
+
+
+class _FoeSide(NamedTuple):
+    """What a foe link's conflict areas share whatever the path: its line, its incoming
+    lane (ID, length, speed limit), the edge it leads to, the ways onto that lane, and
+    its signal."""
+
+    link: _LinkLine
+    incoming: str
+    incoming_length: float
+    incoming_edge: str
+    to: str
+    feeders: tuple[_Feeder, ...]
+    lane_speed: float
+    signal: tuple[str, int] | None
+
+
+class _JunctionLinks:
+    """A junction's links as the crossings of every path need them, worked out once per
+    junction (a fleet builds the crossings of hundreds of paths through the same
+    junctions; sumolib finds a link's index by scanning the junction's lanes). The
+    network is passed to the methods, not kept: it is the cache's key (``_JUNCTIONS``)."""
+
+    def __init__(self, node) -> None:
+        conns = node.getConnections()
+        self.node = node
+        self.has_foes = node.hasFoes()
+        self.by_via: dict = {}
+        for c in conns:
+            if c.getViaLaneID():
+                self.by_via.setdefault(c.getViaLaneID(), c)
+        self._index = {c: node.getLinkIndex(c) for c in conns}
+        self._conns = conns
+        self._foes: dict = {}
+        self._lines: dict = {}
+        self._sides: dict = {}
+
+    def foes_of(self, ego) -> tuple:
+        """(foe link, whether it yields to ``ego`` by the response bits) of each link with
+        internal lanes that is ``ego``'s foe."""
+        found = self._foes.get(ego)
+        if found is None:
+            me = self._index[ego]
+            found = self._foes[ego] = tuple(
+                (foe, self.node.forbids(ego, foe)) for foe in self._conns
+                if self._index[foe] >= 0 and foe.getViaLaneID()
+                and self.node.areFoes(me, self._index[foe]))
+        return found
+
+    def leaving(self, lane) -> list:
+        """The links with internal lanes that leave ``lane``."""
+        return [c for c in self._conns if c.getFromLane() == lane and c.getViaLaneID()]
+
+    def line(self, net, conn) -> _LinkLine:
+        found = self._lines.get(conn)
+        if found is None:
+            lanes = via_lanes(net, conn)
+            line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
+            drawn = np.cumsum([shapely.LineString(lane.getShape()).length for lane in lanes])
+            found = self._lines[conn] = _LinkLine(
+                tuple(lane.getID() for lane in lanes),
+                tuple(np.cumsum([lane.getLength() for lane in lanes]).tolist()),
+                tuple(drawn.tolist()), line, lanes[0].getWidth(),
+                shapely.line_interpolate_point(
+                    line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP)))
+        return found
+
+    def side(self, net, foe) -> _FoeSide:
+        found = self._sides.get(foe)
+        if found is None:
+            incoming = foe.getFromLane()
+            found = self._sides[foe] = _FoeSide(
+                self.line(net, foe), incoming.getID(), incoming.getLength(),
+                incoming.getEdge().getID(), foe.getTo().getID(), _feeders(net, incoming),
+                incoming.getSpeed(), _signal(foe))
+        return found
+
+
+# sumolib network -> {node: _JunctionLinks}: kept while the network lives (nothing in a
+# sumolib network refers back to the network itself)
+_JUNCTIONS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _links(net, node) -> _JunctionLinks:
+    """The junction's ``_JunctionLinks`` in network ``net``."""
+    of_net = _JUNCTIONS.setdefault(net, {})
+    found = of_net.get(node)
+    if found is None:
+        found = of_net[node] = _JunctionLinks(node)
+    return found
+
+
+def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray,
+              ego_width: float) -> Conflict | None:
+    line = foe.link.line
+    near = shapely.distance(points, line) < 0.5 * (ego_width + foe.link.width)
     if not near.any():
         return None
     along = shapely.line_locate_point(line, points[near])
     foe_enter, foe_exit = float(along.min()), float(along.max())
-    watches = []
-    start = 0.0
-    for lane in lanes:
-        start += shapely.LineString(lane.getShape()).length
-        watches.append(Watch(lane.getID(), foe_enter - start, ()))
-    incoming = foe.getFromLane()
-    to = foe.getTo().getID()
-    watches.append(Watch(incoming.getID(), foe_enter, (to,)))
-    watches += _upstream(net, incoming, foe_enter, (incoming.getEdge().getID(), to))
+    watches = [Watch(lane, foe_enter - end, ())
+               for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
+    watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
+    watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
-                    tuple(watches), incoming.getSpeed(), _signal(foe),
-                    node.forbids(ego, foe))
+                    tuple(watches), foe.lane_speed, foe.signal, foe_yields,
+                    frozenset(watch.lane for watch in watches))
 
 
-def _upstream(net, lane, offset: float, then: tuple[str, ...]) -> list[Watch]:
-    """Where cars come from onto the foe's incoming ``lane`` (``offset`` m from its end to
-    the area; ``then``: the edges they take next, ``lane``'s own first): the internal lanes
+def _feeders(net, lane) -> tuple[_Feeder, ...]:
+    """The ways onto ``lane`` from the junction before it (``_upstream``)."""
+    found = []
+    for conn in lane.getIncomingConnections():
+        up = conn.getFromLane()
+        if up.getID().startswith(":"):
+            continue
+        vias = via_lanes(net, conn)
+        gap = 0.0 if vias else math.dist(up.getShape()[-1], lane.getShape()[0])
+        found.append(_Feeder(tuple((via.getID(), via.getLength()) for via in reversed(vias)),
+                             up.getID(), gap))
+    return tuple(found)
+
+
+def _upstream(foe: _FoeSide, offset: float, then: tuple[str, ...]) -> list[Watch]:
+    """Where cars come from onto the foe's incoming lane (``offset`` m from its end to
+    the area; ``then``: the edges they take next, the lane's own first): the internal lanes
     of the junction before it, where a car crossing that junction would otherwise be
     unseen, and the lanes into that junction, each at its distance to the area. On
     barcelona_grid, whose grid junctions lie 16 m before the Diagonal's, a left-turner on
@@ -172,23 +294,19 @@ def _upstream(net, lane, offset: float, then: tuple[str, ...]) -> list[Watch]:
     (``net_file.RoutingGraph.neighbourhood``) holds those junctions whole, not the ones
     beyond."""
     found: list[Watch] = []
-    at_start = offset + lane.getLength()
-    for conn in lane.getIncomingConnections():
-        up = conn.getFromLane()
-        if up.getID().startswith(":"):
-            continue
-        vias = via_lanes(net, conn)
+    at_start = offset + foe.incoming_length
+    for feeder in foe.feeders:
         reach = at_start
-        for via in reversed(vias):
-            found.append(Watch(via.getID(), reach, then))
-            reach += via.getLength()
-        if not vias:
-            reach += math.dist(up.getShape()[-1], lane.getShape()[0])
-        found.append(Watch(up.getID(), reach, then))
+        for via, length in feeder.vias:
+            found.append(Watch(via, reach, then))
+            reach += length
+        if not feeder.vias:
+            reach += feeder.gap
+        found.append(Watch(feeder.lane, reach, then))
     return found
 
 
-def _shared_start(net, conn, through, entry: float) -> SharedStart:
+def _shared_start(link: _LinkLine, through, entry: float) -> SharedStart:
     """A link from the ego's incoming lane (``through``: the path's line across the
     junction, starting at arc length ``entry`` [m]).
 
@@ -199,14 +317,9 @@ def _shared_start(net, conn, through, entry: float) -> SharedStart:
     (barcelona_grid, density 120, seeds 4-6: the ego started behind a car waiting on a
     permissive left turn's second internal lane and hit it, the car going straight or
     turning too)."""
-    lanes = via_lanes(net, conn)
-    line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
-    points = shapely.line_interpolate_point(
-        line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP))
-    ends = np.cumsum([lane.getLength() for lane in lanes])
-    return SharedStart(tuple(lane.getID() for lane in lanes), tuple(ends.tolist()),
-                       entry + shapely.line_locate_point(through, points),
-                       shapely.distance(points, through))
+    return SharedStart(link.lanes, link.ends,
+                       entry + shapely.line_locate_point(through, link.points),
+                       shapely.distance(link.points, through))
 
 
 def _signal(conn) -> tuple[str, int] | None:
@@ -250,6 +363,8 @@ class JunctionObserver:
         """The cars on the conflict's watched lanes that have not left its area (the ego's
         link showing ``ego_state``); the foe link's signal is read only when there is one
         (most areas have none)."""
+        if not self.backend.may_hold_vehicles(conflict.lanes):
+            return ()
         near = [(watch, car) for watch in conflict.watches
                 for car in self.backend.lane_vehicles(watch.lane)
                 if car.vehicle_id != self.vehicle_id
@@ -274,6 +389,8 @@ class JunctionObserver:
         [m]): (ID, its rear's path arc length [m], speed [m/s]). One whose rear is beside or
         behind the front bumper is not ahead (it is on a lane beside the ego's)."""
         nearest = None
+        if not self.backend.may_hold_vehicles(crossing.shared_lanes):
+            return nearest
         for link in crossing.shared_start:
             for lane, end in zip(link.lanes, link.ends, strict=True):
                 for car in self.backend.lane_vehicles(lane):

@@ -23,7 +23,7 @@ import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 
 import numpy as np
@@ -81,9 +81,12 @@ class Centerline:
     lanes: tuple[int, ...]  # (N,) lane index
     signals: tuple[int, ...]  # (N,) index into ``lights`` from a stop line on, -1 elsewhere
     lights: tuple[tuple[str, int], ...]  # (traffic-light ID, link index) per signal passed
-    # (N, 2) m: how far the road of the ego's direction reaches to the left and to the right
-    # of each point (``road_room``); None: not known (no room beside the line)
-    room: np.ndarray | None = None
+    # (N, 2) m, when called: how far the road of the ego's direction reaches to the left and
+    # to the right of each point (``road_room``); None: not known (no room beside the line).
+    # A function because only a corner that smoothing would cut too far needs it, and most
+    # routes have none: the shapely work was a third of a fleet vehicle's joining
+    # (barcelona_grid, fleet of 30)
+    room: Callable[[], np.ndarray] | None = None
 
 
 def allowed_lanes(edge, vclass: str) -> list[int]:
@@ -481,7 +484,7 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
     line = np.vstack(points)
     return Centerline(line, np.concatenate(speeds), tuple(edge_ids), tuple(lane_ids),
                       tuple(signals), tuple(lights),
-                      road_room(net, edges, vclass, line, np.asarray(stretches)))
+                      cache(partial(road_room, net, edges, vclass, line, np.asarray(stretches))))
 
 
 def via_lanes(net, conn) -> list:
