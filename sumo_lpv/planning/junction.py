@@ -194,9 +194,11 @@ def can_stop(ego: Ego, at: float) -> bool:
 
 def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     """Where the ego must wait for this junction, if anywhere (see the module doc)."""
-    spots = waiting_spots(approach)
     if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
         return Decision(approach.entry, KEEP_CLEAR)
+    if not any(area.foes for area in approach.areas):
+        return Decision()
+    spots = waiting_spots(approach)
     for k, spot in enumerate(spots):
         end = spots[k + 1] if k + 1 < len(spots) else math.inf
         stretch = [a for a in approach.areas if spot <= a.enter < end

@@ -85,6 +85,9 @@ class Crossing(NamedTuple):
     stops: tuple[float, ...] = ()
     shared_start: tuple[SharedStart, ...] = ()
     shared_lanes: frozenset[str] = frozenset()  # the internal lanes of ``shared_start``
+    watched: frozenset[str] = frozenset()  # the lanes of the conflicts' watches
+    priority: tuple[bool, ...] = ()  # per conflict: its foe link has priority
+    unwatched: tuple[Area, ...] = ()  # the conflicts' areas, none with a foe
 
 
 def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
@@ -135,7 +138,10 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
                    for c in links.leaving(ego.getFromLane()))
     return Crossing(f"{node.getID()}@{entry:.0f}", entry, exit_, _signal(ego),
                     tuple(conflicts), tuple(splits), shared,
-                    frozenset(lane for link in shared for lane in link.lanes))
+                    frozenset(lane for link in shared for lane in link.lanes),
+                    frozenset().union(*(c.lanes for c in conflicts)),
+                    tuple(not c.foe_yields for c in conflicts),
+                    tuple(Area(c.enter, c.exit) for c in conflicts))
 
 
 class _LinkLine(NamedTuple):
@@ -353,11 +359,14 @@ class JunctionObserver:
     def approach(self, crossing: Crossing, leader_rear: float,
                  leader_speed: float) -> Approach:
         """The crossing's areas with their foes now (leader rear, m path arc length)."""
-        ego_state = self._state(crossing.signal)
-        areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state))
-                      for c in crossing.conflicts)
+        if self.backend.may_hold_vehicles(crossing.watched):
+            ego_state = self._state(crossing.signal)
+            areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state))
+                          for c in crossing.conflicts)
+        else:
+            areas = crossing.unwatched
         return Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
-                        crossing.stops, tuple(not c.foe_yields for c in crossing.conflicts))
+                        crossing.stops, crossing.priority)
 
     def _foes(self, conflict: Conflict, ego_state: str) -> tuple[Foe, ...]:
         """The cars on the conflict's watched lanes that have not left its area (the ego's
