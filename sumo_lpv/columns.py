@@ -33,7 +33,8 @@ front bumper from its lane's centre."""
 
 FLEET_SUMMARY_KEYS = (
     "fleet_vehicles", "fleet_refused", "fleet_collisions", "fleet_red_light_violations",
-    "fleet_off_lane_steps", "fleet_rmse_lat_m", "fleet_max_abs_lat_m",
+    "fleet_off_lane_steps", "fleet_rmse_lat_m", "fleet_max_abs_lat_m", "fleet_lane_changes",
+    "fleet_planned_lane_changes",
     *(f"traffic_{group}_{figure}" for group in ("automated", "human")
       for figure in ("trips", "unfinished", "mean_duration_s", "mean_time_loss_s",
                      "mean_waiting_time_s", "mean_stops")),

@@ -376,12 +376,19 @@ class EgoDriver(Ego):
         path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index,
                                  full)
         if path is not None:
-            self.path = path
-            self.planner.follow(path)
-            self.inner.follow()
-            self.controller.follow(path.path)
-            if self.junctions is not None:
-                self.junctions.follow()
+            self.follow(path)
+
+    def follow(self, path: ReferencePath) -> None:
+        """Drive along ``path`` from now on (rebuilt by a lane change from where the
+        reference car is): the planner, the inner loop, the controller and the junctions
+        ahead follow it; their states are kept."""
+        assert self.planner is not None
+        self.path = path
+        self.planner.follow(path)
+        self.inner.follow()
+        self.controller.follow(path.path)
+        if self.junctions is not None:
+            self.junctions.follow()
 
     def _queues(self, edge: str, lane: int) -> tuple[frozenset[int], float]:
         """The lanes of ``edge`` (the ego on ``lane``) whose continuation on the next route

@@ -7,8 +7,9 @@ smaller than the count. A vehicle leaves when SUMO reports it arrived or removed
 it stands at the end of its route (it is then removed as arrived).
 
 Every fleet vehicle is a ``FleetDriver``: its reference path from its SUMO route, its
-planner and plant, placed by ``moveToXY`` through the ego's backend, so fleet vehicles see
-each other as ordinary SUMO vehicles. Per SUMO step ``Fleet.step`` plans every vehicle
+planner, plant and lane plan (``lane_change.LanePlan``: planned changes where the gaps
+allow, changes for speed), placed by ``moveToXY`` through the ego's backend, so fleet
+vehicles see each other as ordinary SUMO vehicles. Per SUMO step ``Fleet.step`` plans every vehicle
 (the ego's surroundings query and planner), advances the inner loops of all LPV-driven
 vehicles in one compiled call (``fleet_loop.FleetLoop``; other controllers run their
 ``InnerLoop`` one by one) and places them. The plant has the ego's geometry (CoG to front
@@ -34,13 +35,16 @@ from sumo_lpv.config import Scenario
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import EgoDriver, reference_path
+from sumo_lpv.ego import EgoDriver, path_shaping, reference_path
 from sumo_lpv.fleet_loop import FleetLoop, cascade_loop
+from sumo_lpv.lane_change import LanePlan
+from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.fleet_sumo import FleetSumo
 from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 
 TRIPINFO = "tripinfo.xml"  # SUMO's trip records of a run, beside trajectory.csv
+VCLASS = "passenger"  # the lanes a fleet vehicle's path and lane plan may use
 
 
 def chosen(vehicle_id: str, seed: int, share: float) -> bool:
@@ -53,7 +57,14 @@ class FleetDriver(EgoDriver):
     """One fleet vehicle: an ``EgoDriver`` that takes over a car SUMO inserted, and whose
     step the fleet runs in three parts (``plan``, the fleet's inner loops, ``place``)."""
 
-    slot: int = -1  # its slot in the FleetLoop, -1 when its InnerLoop runs it
+    slot: int = -1  # its slot in ``loop``, -1 when its InnerLoop runs it
+    loop: FleetLoop | None = None
+
+    def follow(self, path: ReferencePath) -> None:
+        """``EgoDriver.follow``, and its slot of the fleet's loop bound to the new path."""
+        super().follow(path)
+        if self.slot >= 0 and self.loop is not None:
+            self.loop.replace(self.slot, cascade_loop(self.inner))
 
     def join(self, dt: float, speed: float) -> None:
         """Take control where SUMO inserted it, at its ``speed`` [m/s]."""
@@ -164,19 +175,22 @@ class Fleet:
     def _join(self, vehicle_id: str, sim_time: float, dt: float) -> None:
         from sumo_lpv.sumo.network import RouteError
 
+        route = self.backend.route(vehicle_id)
         try:
-            path = reference_path(self.net, self.backend.route(vehicle_id), self.params,
-                                  self.planner_config)
+            path = reference_path(self.net, route, self.params, self.planner_config, VCLASS)
         except (RouteError, StopIteration, ValueError):
             self.refused.append(vehicle_id)
             return
+        lanes = LanePlan(self.net, route, VCLASS, *path_shaping(self.params,
+                                                                self.planner_config))
         driver = FleetDriver(self.backend, vehicle_id, path, self._controller(), self.params,
-                             self.planner_config, self.body, net=self.net)
+                             self.planner_config, self.body, net=self.net, lanes=lanes)
         driver.join(dt, self.sumo.speed(vehicle_id))  # type: ignore[union-attr]
         if isinstance(driver.controller, LPVCascade):
             if self._loop is None:
                 self._loop = FleetLoop(len(driver.inner.log))
             driver.slot = self._loop.add(cascade_loop(driver.inner))
+            driver.loop = self._loop
         member = _Member(driver, sim_time)
         self.members[vehicle_id] = member
         self.active.append(member)
@@ -240,7 +254,9 @@ class Fleet:
                    "left_because": m.left_because, "route_length_m": m.driver.path.length,
                    "distance_m": m.distance, "collisions": m.collisions,
                    "red_light_violations": m.red_light_violations,
-                   "off_lane_steps": m.off_lane_steps}
+                   "off_lane_steps": m.off_lane_steps,
+                   "lane_changes": m.driver.lane_changes,
+                   "planned_lane_changes": m.driver.planned_lane_changes}
             if vehicle_id in stats.index:
                 s = stats.loc[vehicle_id]
                 row.update(steps=int(s["steps"]), rmse_lat_m=float(np.sqrt(s["lat2"])),
@@ -265,6 +281,9 @@ class Fleet:
             if len(vehicles) else 0,
             "fleet_off_lane_steps": int(vehicles["off_lane_steps"].sum()) if len(vehicles)
             else 0,
+            "fleet_lane_changes": int(vehicles["lane_changes"].sum()) if len(vehicles) else 0,
+            "fleet_planned_lane_changes": int(vehicles["planned_lane_changes"].sum())
+            if len(vehicles) else 0,
             "fleet_rmse_lat_m": float(np.sqrt(np.mean(lat * lat))) if len(lat) else None,
             "fleet_max_abs_lat_m": float(np.abs(lat).max()) if len(lat) else None,
         }

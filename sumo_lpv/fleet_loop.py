@@ -73,6 +73,11 @@ class FleetLoop:
         self.distance[slot] = 0.0
         return slot
 
+    def replace(self, slot: int, loop: CascadeLoop) -> None:
+        """Slot ``slot`` drives ``loop`` from now on (its vehicle's path was rebuilt)."""
+        assert self.loops is not None and self.active[slot]
+        put_loop(self.loops, slot, loop)
+
     def remove(self, slot: int) -> None:
         self.active[slot] = False
 

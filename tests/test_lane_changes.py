@@ -281,6 +281,27 @@ def test_with_fast_followers_on_the_free_lane_the_ego_waits_for_the_gap(nets, tm
     assert summary["ssm_serious_conflicts"] == 0
 
 
+def test_a_fleet_vehicle_leaves_a_lane_blocked_by_a_stopped_car_and_passes(nets, tmp_path):
+    """A fleet vehicle has the ego's lane plan: inserted on AB_1 ahead of the ego and
+    behind the blocker (the fleet of one takes the first car there when the fleet starts,
+    with the ego), it changes to the free lane, passes and finishes its route."""
+    routes = tmp_path / "fleet.rou.xml"
+    routes.write_text('<routes>\n<route id="r" edges="AB BC"/>\n'
+                      '<vehicle id="auto" route="r" depart="0" departPos="40" '
+                      'departLane="1"/>\n'
+                      + BLOCKER.replace('depart="0"', 'depart="1"') + '</routes>\n')
+    scenario = load_scenario(nets["straight"], {
+        "output": {"plots": False}, "density": 0.0, "duration": 150.0, "fleet": {"count": 1},
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC"]}})
+    summary = execute(scenario, tmp_path / "run").summary
+    vehicles = pd.read_csv(tmp_path / "run" / "fleet_vehicles.csv")
+    assert list(vehicles["vehicle_id"]) == ["auto"]
+    auto = vehicles.iloc[0]
+    assert auto["left_because"] == "finished" and auto["lane_changes"] == 1
+    assert summary["fleet_collisions"] == 0 and summary["collisions"] == 0
+    assert summary["fleet_lane_changes"] == 1 and auto["rmse_lat_m"] < 0.05
+
+
 @pytest.fixture(scope="module")
 def left_turn(tmp_path_factory):
     import sumo_networks
