@@ -260,3 +260,33 @@ def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
             assert after_x - 1e-6 <= watch.offset < by_lane["EX_0"].offset
         assert by_lane["EX_0"].then == ("XC", to)
         assert by_lane["S2X_0"].then == ("XC", to)  # the side road into X
+
+
+def test_foes_merging_into_the_egos_lane_are_watched_there_until_their_rear_leaves(tmp_path):
+    """A left turn W->C->N: a foe link that merges into its lane beyond (S->N, E->N) is
+    watched on CN_0 too, at the offset that continues its last internal lane's (a car at
+    the start of CN_0 is as far past the area as one at the end of that lane); one that
+    crosses it and leads elsewhere (E->W) is not."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.junctions import crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.crossroads(tmp_path))
+    path = reference_path(net, ["WC", "CN"], VehicleParams(), PlannerConfig())
+    (crossing,) = crossings(net, path, 1.6)
+    links = {c.getViaLaneID(): c for c in net.getNode("C").getConnections()}
+    length = net.getLane("CN_0").getLength()
+    merging = []
+    for conflict in crossing.conflicts:
+        foe = links[conflict.watches[0].lane]  # its first internal lane comes first
+        out = [w for w in conflict.watches if w.lane == "CN_0"]
+        merging.append(foe.getToLane().getID() == "CN_0")
+        assert bool(out) == merging[-1], foe.getViaLaneID()
+        if out:
+            last = next(w for w in reversed(conflict.watches) if w.lane.startswith(":"))
+            assert out[0].offset + length == pytest.approx(last.offset, abs=1e-9)
+    assert any(merging) and not all(merging)

@@ -16,7 +16,8 @@ A conflict area is the stretch of the ego's path whose points come within half t
 width plus half the foe lane's width of the foe link's internal lanes; the foe's side of it
 is the stretch of its internal lanes nearest to those points. Foes are watched on the foe
 link's internal lanes, its incoming lane and the lanes feeding that one, each counted only
-when its route takes it over that link.
+when its route takes it over that link, and, where the foe link merges into the ego's lane,
+on that lane until their rear has left the area.
 """
 
 from __future__ import annotations
@@ -127,7 +128,8 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     s = path.path.s[k:j]
     conflicts = []
     for foe, yields in links.foes_of(ego):
-        conflict = _conflict(links.side(net, foe), yields, points, s, ego_width)
+        conflict = _conflict(links.side(net, foe), yields, points, s, ego_width,
+                             "{}_{}".format(*labels[j]))
         if conflict is not None:
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
@@ -169,14 +171,16 @@ class _Feeder(NamedTuple):
 
 class _FoeSide(NamedTuple):
     """What a foe link's conflict areas share whatever the path: its line, its incoming
-    lane (ID, length, speed limit), the edge it leads to, the ways onto that lane, and
-    its signal."""
+    lane (ID, length, speed limit), the edge and lane it leads to, the ways onto its
+    incoming lane, and its signal."""
 
     link: _LinkLine
     incoming: str
     incoming_length: float
     incoming_edge: str
     to: str
+    outgoing: str  # the lane it leads to, and its length (m)
+    outgoing_length: float
     feeders: tuple[_Feeder, ...]
     lane_speed: float
     signal: tuple[str, int] | None
@@ -238,7 +242,8 @@ class _JunctionLinks:
             incoming = foe.getFromLane()
             found = self._sides[foe] = _FoeSide(
                 self.line(net, foe), incoming.getID(), incoming.getLength(),
-                incoming.getEdge().getID(), foe.getTo().getID(), _feeders(net, incoming),
+                incoming.getEdge().getID(), foe.getTo().getID(), foe.getToLane().getID(),
+                foe.getToLane().getLength(), _feeders(net, incoming),
                 incoming.getSpeed(), _signal(foe))
         return found
 
@@ -257,8 +262,10 @@ def _links(net, node) -> _JunctionLinks:
     return found
 
 
-def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray,
-              ego_width: float) -> Conflict | None:
+def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width: float,
+              out_lane: str) -> Conflict | None:
+    """The foe link's area on the path points ``points`` (arc lengths ``s``, m), if they
+    come near it; ``out_lane``: the lane the path leaves the junction on."""
     line = foe.link.line
     near = shapely.distance(points, line) < 0.5 * (ego_width + foe.link.width)
     if not near.any():
@@ -269,6 +276,14 @@ def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray,
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
+    if foe.outgoing == out_lane:  # the foe link merges into the ego's lane beyond
+        # a car whose front has left the link for that lane may still stand in the area
+        # with its rear: SUMO lists a car on the lane of its front, and it is not the
+        # leader of a car that merges behind it (a fleet car turned right at d13 of
+        # barcelona_grid into the rear of one that had come straight on, standing at the
+        # start of the lane both took)
+        watches.append(Watch(foe.outgoing, foe_enter - foe.link.drawn_ends[-1]
+                             - foe.outgoing_length, ()))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
                     tuple(watches), foe.lane_speed, foe.signal, foe_yields,
                     frozenset(watch.lane for watch in watches))
