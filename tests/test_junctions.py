@@ -262,11 +262,11 @@ def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
         assert by_lane["S2X_0"].then == ("XC", to)  # the side road into X
 
 
-def test_foes_merging_into_the_egos_lane_are_watched_there_until_their_rear_leaves(tmp_path):
-    """A left turn W->C->N: a foe link that merges into its lane beyond (S->N, E->N) is
-    watched on CN_0 too, at the offset that continues its last internal lane's (a car at
-    the start of CN_0 is as far past the area as one at the end of that lane); one that
-    crosses it and leads elsewhere (E->W) is not."""
+def test_foes_onto_the_egos_edge_are_watched_there_until_their_rear_leaves(tmp_path):
+    """A left turn W->C->N: a foe link that leads onto its edge beyond (S->N, E->N) is
+    watched on its lane there, CN_0, too, at the offset that continues its last internal
+    lane's (a car at the start of CN_0 is as far past the area as one at the end of that
+    lane); one that crosses it and leads elsewhere (E->W) is not."""
     import sumo_networks
 
     from sumo_lpv.config import PlannerConfig
@@ -284,7 +284,7 @@ def test_foes_merging_into_the_egos_lane_are_watched_there_until_their_rear_leav
     for conflict in crossing.conflicts:
         foe = links[conflict.watches[0].lane]  # its first internal lane comes first
         out = [w for w in conflict.watches if w.lane == "CN_0"]
-        merging.append(foe.getToLane().getID() == "CN_0")
+        merging.append(foe.getTo().getID() == "CN")
         assert bool(out) == merging[-1], foe.getViaLaneID()
         if out:
             last = next(w for w in reversed(conflict.watches) if w.lane.startswith(":"))

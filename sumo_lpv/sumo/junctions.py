@@ -16,8 +16,8 @@ A conflict area is the stretch of the ego's path whose points come within half t
 width plus half the foe lane's width of the foe link's internal lanes; the foe's side of it
 is the stretch of its internal lanes nearest to those points. Foes are watched on the foe
 link's internal lanes, its incoming lane and the lanes feeding that one, each counted only
-when its route takes it over that link, and, where the foe link merges into the ego's lane,
-on that lane until their rear has left the area.
+when its route takes it over that link, and, where the foe link leads onto the edge the ego
+leaves the junction on, on its lane there until their rear has left the area.
 """
 
 from __future__ import annotations
@@ -129,7 +129,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     conflicts = []
     for foe, yields in links.foes_of(ego):
         conflict = _conflict(links.side(net, foe), yields, points, s, ego_width,
-                             "{}_{}".format(*labels[j]))
+                             labels[j][0])
         if conflict is not None:
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
@@ -263,9 +263,9 @@ def _links(net, node) -> _JunctionLinks:
 
 
 def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width: float,
-              out_lane: str) -> Conflict | None:
+              out_edge: str) -> Conflict | None:
     """The foe link's area on the path points ``points`` (arc lengths ``s``, m), if they
-    come near it; ``out_lane``: the lane the path leaves the junction on."""
+    come near it; ``out_edge``: the edge the path leaves the junction on."""
     line = foe.link.line
     near = shapely.distance(points, line) < 0.5 * (ego_width + foe.link.width)
     if not near.any():
@@ -276,12 +276,11 @@ def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width:
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
-    if foe.outgoing == out_lane:  # the foe link merges into the ego's lane beyond
-        # a car whose front has left the link for that lane may still stand in the area
-        # with its rear: SUMO lists a car on the lane of its front, and it is not the
-        # leader of a car that merges behind it (a fleet car turned right at d13 of
-        # barcelona_grid into the rear of one that had come straight on, standing at the
-        # start of the lane both took)
+    if foe.to == out_edge:  # the foe link leads onto the ego's edge beyond, as its lane
+        # or one beside it: a car whose front has left the link for that lane may still
+        # stand in the area with its rear, and SUMO lists a car on the lane of its front (a
+        # fleet car turning right at d13 of barcelona_grid, swung wide by 1.9 m, hit the
+        # rear of one that had come straight on and stood at the start of the lane beside)
         watches.append(Watch(foe.outgoing, foe_enter - foe.link.drawn_ends[-1]
                              - foe.outgoing_length, ()))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
