@@ -16,6 +16,8 @@ from sumo_lpv.inner_loop import InnerLoop
 from sumo_lpv.jit import bind
 from sumo_lpv.outputs import TrajectoryWriter
 from sumo_lpv.planning.local_planner import (
+    WAIT_APPROACH_TIME,
+    WAIT_AREA_GAP,
     LocalPlanner,
     Traffic,
     envelope_target,
@@ -104,6 +106,24 @@ def test_envelope_reaches_a_stop_between_grid_points_exactly():
     _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, np.zeros((0, 2)),
                                    decel, 0.0)
     assert beyond == 0.0
+
+
+def test_the_envelope_keeps_its_time_to_a_place_where_it_waits():
+    grid = np.arange(0.0, 300.0, 1.0)
+    cap = np.full(len(grid), 13.0)
+    decel, stop = 2.4, 100.0
+    wait_area = stop + WAIT_AREA_GAP
+    for s in (60.0, 80.0, 90.0, 95.0, 98.0, 99.5):
+        plain = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
+                                0.0)[2]
+        waiting = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
+                                  0.0, wait_area)[2]
+        assert waiting <= (wait_area - s) / WAIT_APPROACH_TIME + 1e-9
+        assert waiting <= plain + 1e-9
+    # far from it, only the braking curve and the cap count
+    far = envelope_target(grid, cap, 20.0, 0.0, 200.0, stop, np.zeros((0, 2)), decel, 0.0,
+                          wait_area)[2]
+    assert far == 13.0
 
 
 def test_trajectory_writer_formats_and_quotes(tmp_path):

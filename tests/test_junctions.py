@@ -26,6 +26,7 @@ from sumo_lpv.planning.junction import (
     decide,
     ego_window,
     foe_window,
+    from_internal_stops,
     waiting_spots,
 )
 from sumo_lpv.run import execute
@@ -105,6 +106,24 @@ def test_a_left_turn_waits_at_its_internal_stop_clear_of_the_oncoming_lane():
     assert decide(STANDING, blocked, GO_PROFILE) == (approach.entry, YIELD)
     # nothing coming: it goes
     assert decide(STANDING, left_turn(()), GO_PROFILE).stop_at == math.inf
+
+
+def test_a_left_turner_leaves_its_internal_stop_only_once_the_oncoming_car_has_passed():
+    """SUMO has a car past its internal junction in the oncoming lane's way: the oncoming
+    area counts from the internal stop, however far beyond it the lanes cross."""
+    wide = Approach(entry=5.0, exit=45.0, areas=(Area(6.0, 8.0), Area(32.0, 36.0)),
+                    stops=(21.0,), priority=(False, True))
+    moved = from_internal_stops(wide)
+    assert moved.areas[0] == wide.areas[0]  # a minor link's area stays where it is
+    assert moved.areas[1] == Area(21.0, 36.0)
+    at_stop = STANDING._replace(front=waiting_spots(wide)[1])
+    # 10 m before its area at the lane's speed: it has left the crossing 2.8 s before the
+    # ego could reach it from the stop, but not before the ego would set off
+    coming = foe(10.0, LANE_SPEED)
+    assert area_free(at_stop, wide.areas[1]._replace(foes=(coming,)), GO_PROFILE)
+    with_foe = wide._replace(areas=(wide.areas[0], wide.areas[1]._replace(foes=(coming,))))
+    assert decide(at_stop, with_foe, GO_PROFILE) == (at_stop.front, WAIT_INSIDE)
+    assert decide(at_stop, wide, GO_PROFILE).stop_at == math.inf  # once it has passed
 
 
 def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():

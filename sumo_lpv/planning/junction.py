@@ -20,7 +20,14 @@ own leader).
 Waiting places: the junction's entry (the stop line) and SUMO's internal stops on the ego's
 link (where a left turn waits for the oncoming traffic), each moved back to stand clear of
 the areas of the links that have priority over the ego; inside the areas of links that
-must yield to it the car may stand, as SUMO's own left-turners do. The ego may pass a
+must yield to it the car may stand, as SUMO's own left-turners do. The area of a priority
+link beyond an internal stop begins at that stop (``from_internal_stops``): SUMO has a car
+past its internal junction in the way of the links that junction guards, whatever the
+geometry, and so do its drivers and its SSM device. Left where the lanes cross (10-19 m on
+barcelona_grid's left turns), the ego set off while an oncoming car was still coming; SSM
+logged a crossing with both cars in the conflict area (a "collision", TTC 0), or a PET of
+0.05-0.6 s, at the internal junction (density 80, seeds 2-10), where SUMO's own
+left-turners leave with a PET of 1.2-1.9 s. The ego may pass a
 waiting place only when every area up to the next waiting place is free; once it cannot
 stop before a waiting place (``emergency_decel``) it is committed to the areas behind it.
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
@@ -192,12 +199,26 @@ def can_stop(ego: Ego, at: float) -> bool:
             and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * max(room, 1e-3))
 
 
+def from_internal_stops(approach: Approach) -> Approach:
+    """``approach`` with each area of a priority link that lies beyond an internal stop
+    begun at the nearest such stop (see the module doc)."""
+    if not approach.stops:
+        return approach
+    priority = approach.priority or (True,) * len(approach.areas)
+    areas = []
+    for area, first in zip(approach.areas, priority, strict=True):
+        before = [stop for stop in approach.stops if stop <= area.enter]
+        areas.append(area._replace(enter=before[-1]) if first and before else area)
+    return approach._replace(areas=tuple(areas))
+
+
 def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     """Where the ego must wait for this junction, if anywhere (see the module doc)."""
     if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
         return Decision(approach.entry, KEEP_CLEAR)
     if not any(area.foes for area in approach.areas):
         return Decision()
+    approach = from_internal_stops(approach)
     spots = waiting_spots(approach)
     for k, spot in enumerate(spots):
         end = spots[k + 1] if k + 1 < len(spots) else math.inf

@@ -32,6 +32,14 @@ from sumo_lpv.planning.speed_profile import (
 )
 
 RESYNC_DISTANCE = 5.0  # m: a reference this far from the car starts again from the car
+# Approaching a place where it waits for others (a junction's conflict, a lane change's
+# gap), the car keeps at least WAIT_APPROACH_TIME s to the area beyond it at its speed, the
+# area taken to begin WAIT_AREA_GAP m past the waiting place (``junction.SPOT_MARGIN``).
+# Braking to it on the envelope alone (80 % of max_decel), the ego came within 1.4 s of
+# the conflict area at 2.2 m/s while the oncoming car was in it: SUMO's SSM device counts
+# that as a time to collision under 1.5 s (barcelona_grid, density 80, seeds 4 and 8).
+WAIT_APPROACH_TIME = 2.0  # s
+WAIT_AREA_GAP = 0.5  # m
 
 
 class Traffic(NamedTuple):
@@ -60,14 +68,16 @@ class PlannerLimits(NamedTuple):
 
 
 @njit(cache=True)
-def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, preview):
+def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, preview,
+                    wait_area=np.inf):
     """Plan the envelope over ``horizon`` m from the reference car at (s [m], v [m/s]).
 
     ``cap`` is the speed cap per point of ``s_grid``; the envelope stops at ``stop_at``
-    (v^2 <= 2 decel (stop_at - s), exact between grid points), reaches each ``followed``
-    (target position [m], speed [m/s]) row's speed at its position and can slow down with
-    ``decel`` for all of that (``limit_backward``). Returns (v_env, a_env) as the car reads
-    it ``v preview`` m ahead (``read_envelope``), and the envelope speed at ``s``.
+    (v^2 <= 2 decel (stop_at - s), exact between grid points), keeps WAIT_APPROACH_TIME s
+    from ``wait_area`` [m] (v <= (wait_area - s) / WAIT_APPROACH_TIME), reaches each
+    ``followed`` (target position [m], speed [m/s]) row's speed at its position and can slow
+    down with ``decel`` for all of that (``limit_backward``). Returns (v_env, a_env) as the
+    car reads it ``v preview`` m ahead (``read_envelope``), and the envelope speed at ``s``.
     """
     lo = max(np.searchsorted(s_grid, s) - 1, 0)
     hi = min(np.searchsorted(s_grid, s + horizon) + 1, len(s_grid))
@@ -76,6 +86,8 @@ def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, previe
     for i in range(hi - lo):
         x = grid[i]
         bound[i] = min(cap[lo + i] * cap[lo + i], 2.0 * decel * max(stop_at - x, 0.0))
+        if wait_area < np.inf:
+            bound[i] = min(bound[i], (max(wait_area - x, 0.0) / WAIT_APPROACH_TIME) ** 2)
         for j in range(followed.shape[0]):
             target, speed = followed[j, 0], followed[j, 1]
             bound[i] = min(bound[i], max(speed * speed + 2.0 * decel * (target - x), 0.0))
@@ -135,11 +147,14 @@ def plan_target(plan, c):
                 or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
             stop_at = min(stop_at, line)
-    # a junction conflict where a priority foe comes: wait before it if braking can
+    # a junction conflict where a priority foe comes: wait before it if braking can,
+    # approaching it slowly enough (WAIT_APPROACH_TIME)
+    wait_area = np.inf
     if c.yield_distance < np.inf:
         line = c.s_ego + c.yield_distance - lim.stop_line_margin
         if v * v <= 2.0 * lim.emergency_decel * max(line - s, 1e-3):
             stop_at = min(stop_at, line)
+            wait_area = line + WAIT_AREA_GAP
     # leaders (ahead, and on the lane changed to, so the change merges behind them):
     # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
     followed = np.empty((2, 2))
@@ -153,7 +168,7 @@ def plan_target(plan, c):
                 stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            followed[:n], 0.8 * lim.speed.max_decel,
-                                           preview_time(lim.speed))
+                                           preview_time(lim.speed), wait_area)
     # emergency: the reference is already faster than the envelope allows here
     decel = lim.emergency_decel if v > v_here + 0.5 else lim.speed.max_decel
     target = plan.target
