@@ -161,6 +161,7 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
     ``interrupted`` (KeyboardInterrupt, raised again) or ``failed`` with the error (raised
     again; SUMO's own errors as SimulationError).
     """
+    out_dir = out_dir.resolve()  # SUMO reads the paths after a -c relative to the file
     check_folder(out_dir, overwrite)
     net, route, path = _checked_inputs(scenario)
     claim_folder(out_dir, overwrite)
@@ -470,10 +471,11 @@ def _lane_changes(log: list[tuple]) -> int:
 def _safety_summary(scenario: Scenario, session: _Session | None) -> dict:
     """The ego's SSM conflicts (``sumo.ssm``), once SUMO has written them."""
     if session is None:
-        measures = SafetyMeasures(0, 0, None, None, None)
+        measures = SafetyMeasures(0, 0, 0, None, None, None)
     else:
         measures = read_safety_measures(session.out_dir / SSM_OUTPUT, scenario.ego.vehicle_id)
     return {"ssm_conflicts": measures.conflicts,
             "ssm_serious_conflicts": measures.serious_conflicts,
+            "ssm_ttc_conflicts": measures.ttc_conflicts,
             "min_ttc_s": measures.min_ttc_s, "min_pet_s": measures.min_pet_s,
             "max_drac_mps2": measures.max_drac_mps2}

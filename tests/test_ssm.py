@@ -47,6 +47,7 @@ def test_conflicts_of_the_ego_only_and_the_worst_of_each_measure(tmp_path):
     # the ego's device), the fifth is between two other vehicles
     assert m.conflicts == 3
     assert m.serious_conflicts == 1  # PET 0.6 s; TTC 1.77 s is above 1.5 s
+    assert m.ttc_conflicts == 0
     assert m.min_ttc_s == pytest.approx(1.77)
     assert m.min_pet_s == pytest.approx(0.60)
     assert m.max_drac_mps2 == pytest.approx(3.21)
@@ -54,4 +55,12 @@ def test_conflicts_of_the_ego_only_and_the_worst_of_each_measure(tmp_path):
 
 def test_no_output_means_no_conflicts(tmp_path):
     m = read_safety_measures(tmp_path / "missing.xml", "ego")
-    assert (m.conflicts, m.serious_conflicts, m.min_ttc_s) == (0, 0, None)
+    assert (m.conflicts, m.serious_conflicts, m.ttc_conflicts, m.min_ttc_s) == (0, 0, 0, None)
+
+
+def test_a_ttc_under_the_threshold_counts_as_serious_and_as_a_ttc_conflict(tmp_path):
+    path = tmp_path / "ssm.xml"
+    path.write_text(LOG.replace('type="2" value="1.77"', 'type="2" value="1.20"', 1))
+    m = read_safety_measures(path, "ego")
+    assert (m.conflicts, m.serious_conflicts, m.ttc_conflicts) == (3, 2, 1)
+    assert m.min_ttc_s == pytest.approx(1.20)

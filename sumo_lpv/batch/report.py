@@ -27,6 +27,7 @@ METRICS = (
     ("collisions", "collisions"),
     ("red_light_violations", "red-light violations"),
     ("ssm_serious_conflicts", "serious SSM conflicts (TTC < 1.5 s or PET < 1 s)"),
+    ("ssm_ttc_conflicts", "SSM conflicts with TTC < 1.5 s"),
     ("min_ttc_s", "minimum TTC [s]"),
     ("min_pet_s", "minimum PET [s]"),
     ("max_drac_mps2", "maximum DRAC [m/s^2]"),

@@ -6,7 +6,9 @@ rate to avoid a crash (DRAC) above its threshold, or post-encroachment time (PET
 junction below its threshold (SUMO's defaults: 3 s, 3 m/s^2, 2 s). A conflict counts as
 *serious* here when its minimum TTC is below ``SERIOUS_TTC`` (1.5 s, the usual
 threshold for a critical rear-end or crossing encounter in the SSM literature) or its PET
-below ``SERIOUS_PET`` (1 s). PET is only known at junctions SUMO has right-of-way data for.
+below ``SERIOUS_PET`` (1 s); the TTC part alone is counted too (``ttc_conflicts``), the
+measure issue 12's target is set in. PET is only known at junctions SUMO has right-of-way
+data for.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ class SafetyMeasures(NamedTuple):
 
     conflicts: int  # every logged conflict
     serious_conflicts: int  # TTC < SERIOUS_TTC or PET < SERIOUS_PET
+    ttc_conflicts: int  # TTC < SERIOUS_TTC
     min_ttc_s: float | None
     min_pet_s: float | None
     max_drac_mps2: float | None
@@ -51,7 +54,7 @@ def read_safety_measures(output: Path, vehicle_id: str) -> SafetyMeasures:
     ttc: list[float] = []
     pet: list[float] = []
     drac: list[float] = []
-    conflicts = serious = 0
+    conflicts = serious = close = 0
     text = output.read_text() if output.is_file() else ""
     # from the root element on: SUMO's header comment repeats the options, and a "--" in a
     # path there would make the comment, and so the file, malformed XML
@@ -66,10 +69,11 @@ def read_safety_measures(output: Path, vehicle_id: str) -> SafetyMeasures:
             ttc += [t] if t is not None else []
             pet += [p] if p is not None else []
             drac += [d] if d is not None else []
+            close += t is not None and t < SERIOUS_TTC
             serious += ((t is not None and t < SERIOUS_TTC)
                         or (p is not None and p < SERIOUS_PET))
-    return SafetyMeasures(conflicts, serious, min(ttc, default=None), min(pet, default=None),
-                          max(drac, default=None))
+    return SafetyMeasures(conflicts, serious, close, min(ttc, default=None),
+                          min(pet, default=None), max(drac, default=None))
 
 
 def _value(conflict: ET.Element, measure: str) -> float | None:
