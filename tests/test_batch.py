@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from sumo_lpv.batch.report import write_report
-from sumo_lpv.batch.runner import TIMING_KEYS, run_study
+from sumo_lpv.batch.runner import TIMING_KEYS, finished_summary, run_study
 from sumo_lpv.batch.study import load_study
 from sumo_lpv.config import ConfigError, load_scenario, read_toml
 
@@ -23,6 +23,14 @@ def study_file(folder: Path, net: Path, vary: str) -> Path:
 def read(path: Path) -> list[dict]:
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("status, done", [
+    ("completed", True), ("duration_reached", True), ("ego_removed", True), ("stuck", True),
+    ("interrupted", False), ("failed", False)])
+def test_a_resumed_study_keeps_every_run_that_ran_to_an_end(tmp_path, status, done):
+    (tmp_path / "summary.json").write_text(f'{{"status": "{status}"}}')
+    assert (finished_summary(tmp_path) is not None) == done
 
 
 @pytest.mark.slow

@@ -363,6 +363,8 @@ def test_traci_backend_runs_the_same_ego(networks, tmp_path):
 
 
 def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
+    """... with the output folder given relative to where the user is: SUMO reads the
+    paths of a command line with ``-c`` relative to the file's folder."""
     folder = networks["grid3"].parent
     (folder / "flow.rou.xml").write_text(
         '<routes>\n<flow id="f" begin="0" end="300" period="6" from="A0B0" to="C2C1"/>\n'
@@ -371,7 +373,7 @@ def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
         '<configuration>\n<input>\n<net-file value="grid3.net.xml"/>\n'
         '<route-files value="flow.rou.xml"/>\n</input>\n</configuration>\n')
     done = cli("run", str(folder / "grid3.sumocfg"), "--ego-from", "A0B0", "--ego-to", "C2C1",
-               "--duration", "200", "--out", str(tmp_path / "out"), "--quiet", "--no-plots")
+               "--duration", "200", "--out", "out", "--quiet", "--no-plots", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     import json
 

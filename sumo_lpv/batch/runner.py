@@ -23,15 +23,17 @@ from sumo_lpv.columns import FLEET_SUMMARY_KEYS
 from sumo_lpv.errors import SchedulerError, one_line
 from sumo_lpv.planning.junction import JUNCTION_DECISIONS
 
-DONE_STATUSES = ("completed", "duration_reached", "ego_removed")
+# how a run that ran to an end ended: a resumed study keeps these runs (a "stuck" run gives
+# the same result again; re-running one threw its trajectory away for nothing)
+DONE_STATUSES = ("completed", "duration_reached", "ego_removed", "stuck")
 SUMMARY_KEYS = (
     "status", "route_completed", "sim_time_s", "wall_time_s", "distance_m", "route_length_m",
     "time_to_complete_s", "mean_speed_mps", "rmse_speed_mps", "rmse_yaw_rate_radps",
     "rmse_lat_m", "max_abs_lat_m", "max_abs_speed_err_mps", "collisions",
     "red_light_violations", "teleports", "off_lane_steps", "saturated_steps",
     "scheduling_clamped_steps", "mean_vehicles", "rms_jerk_mps3", "ssm_conflicts",
-    "ssm_serious_conflicts", "min_ttc_s", "min_pet_s", "max_drac_mps2", "lane_changes",
-    "speed_lane_changes", "planned_lane_changes",
+    "ssm_serious_conflicts", "ssm_ttc_conflicts", "min_ttc_s", "min_pet_s", "max_drac_mps2",
+    "lane_changes", "speed_lane_changes", "planned_lane_changes",
     *(f"junction_{kind}" for kind in JUNCTION_DECISIONS),
     *FLEET_SUMMARY_KEYS,
 )
