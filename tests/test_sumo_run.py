@@ -76,6 +76,25 @@ def test_placed_ego_reports_the_commanded_pose_and_speed(networks):
         backend.close()
 
 
+def test_a_junction_the_route_crosses_twice_is_never_mapped_by_route(networks):
+    """Mode 7 (map onto the route) is used inside a junction only on the links SUMO's own
+    route lookup finds, and on none of a junction crossed twice: there the nearest lane of
+    the route may be the other crossing's link."""
+    # B1 crossed eastbound, then, round the block below, northbound
+    route = ("A1B1", "B1C1", "C1C0", "C0B0", "B0B1", "B1B2")
+    backend = ApiBackend("libsumo", cog_to_front=FRONT)
+    backend.start(["-n", str(networks["grid3"]), "--step-length", "0.1", "--no-step-log"])
+    try:
+        links = backend._route_links(route)
+        net = read_net(networks["grid3"])
+        assert links and all(not edge.startswith(":B1_") for edge in links)
+        for before, after in (("B1C1", "C1C0"), ("C1C0", "C0B0"), ("C0B0", "B0B1")):
+            via = net.getEdge(before).getConnections(net.getEdge(after))[0].getViaLaneID()
+            assert via.rsplit("_", 1)[0] in links
+    finally:
+        backend.close()
+
+
 def test_a_route_sumo_replaced_after_a_misplacement_is_put_back(nets):
     """Placed on the link to the bus-only BC (a lane off its route), SUMO replaces the
     ego's route by that link's two edges; the placements after it, back on its way, put
