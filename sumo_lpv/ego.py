@@ -450,7 +450,8 @@ class JunctionsAhead:
         from sumo_lpv.sumo.junctions import crossings
 
         ego = self.ego
-        self.crossings = crossings(self.net, ego.path, ego.width)
+        self.crossings = crossings(self.net, ego.path, ego.width,
+                                   ego.length + ego.planner_config.min_gap)
         cap = ego.planner.cap if ego.planner is not None else ego.path.speed_limits
         s = ego.path.path.s
         self.caps = [float(cap[(s >= c.entry) & (s <= c.exit)].min(initial=cap.max()))

@@ -7,6 +7,13 @@ approach it. The ego's occupancy of an area is the time from its front bumper re
 ``GoProfile``); a foe's is from its earliest arrival (accelerating with ``FOE_ACCEL`` up to
 ``FOE_SPEED_FACTOR`` times its lane's limit) to its exit at no more than its present speed.
 An area is free when, for every foe that counts, the two windows are ``GAP_MARGIN`` s apart.
+In a merge area (the ego moves into the foes' lane ahead of them, ``sumo.junctions``) the
+ego's occupancy ends as it enters: from there on a foe behind follows it, as behind a car
+changing lanes ahead of it (it sees the ego once SUMO has it on its lane), so a foe that
+comes GAP_MARGIN s after the ego's entry is a follower at that headway (with the whole
+passage counted, a stream every 6 s never let it in). A standing foe counts as any other,
+by its earliest arrival: a queue that the green had just set off caught up with the ego in
+the move.
 
 Foes that count: those with priority over the ego, and those that must yield to it but
 are not visibly going to stop. A foe that a red or amber light stops does so whether it
@@ -31,7 +38,16 @@ left-turners leave with a PET of 1.2-1.9 s. The ego may pass a
 waiting place only when every area up to the next waiting place is free; once it cannot
 stop before a waiting place (``emergency_decel``) it is committed to the areas behind it.
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
-less than its length and minimum gap behind the junction's exit.
+less than its length and minimum gap behind the junction's exit. Where the path moves
+across lanes on the short edge after the junction (``sumo.junctions.Beyond``), the ego
+also does not pass the first waiting place it can still stop at while it could not drive
+through that edge without standing there (``beyond_blocked``: the signal at its end asks
+for a stop, or a car stands in the way): standing in the move, its body lies across two
+lanes, and SUMO's drivers on the lane it moves into do not see it until SUMO has it on
+that lane (barcelona_grid, density 160, seed 1: the ego left a left turn's internal stop
+at d12 for C6n6, a 16 m chamfer whose lane 2 it enters and lane 0 it leaves by, stopped
+for the red at its end across lanes 1 and 0, and the car coming straight into lane 0
+hit it).
 
 Everything is in SI units; no SUMO here (see ``sumo.junctions`` for the network side).
 """
@@ -76,11 +92,13 @@ class Foe(NamedTuple):
 
 
 class Area(NamedTuple):
-    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses."""
+    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses; ``merge``:
+    one where the ego moves into the foes' lane ahead of them (see ``area_free``)."""
 
     enter: float
     exit: float
     foes: tuple[Foe, ...] = ()
+    merge: bool = False
 
 
 class Approach(NamedTuple):
@@ -95,6 +113,7 @@ class Approach(NamedTuple):
     leader_speed: float = 0.0
     stops: tuple[float, ...] = ()
     priority: tuple[bool, ...] = ()  # per area; missing: True
+    beyond_blocked: bool = False  # see the module doc (keep-clear)
 
 
 class Ego(NamedTuple):
@@ -165,6 +184,8 @@ def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
     if not area.foes:
         return True
     t_in, t_out = ego_window(ego, area, go)
+    if area.merge:
+        t_out = t_in
     for foe in area.foes:
         if will_stop(foe):
             continue
@@ -216,6 +237,10 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     """Where the ego must wait for this junction, if anywhere (see the module doc)."""
     if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
         return Decision(approach.entry, KEEP_CLEAR)
+    if approach.beyond_blocked:
+        spot = next((spot for spot in waiting_spots(approach) if can_stop(ego, spot)), None)
+        if spot is not None:
+            return Decision(spot, KEEP_CLEAR)
     if not any(area.foes for area in approach.areas):
         return Decision()
     approach = from_internal_stops(approach)
