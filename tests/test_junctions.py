@@ -155,6 +155,11 @@ def test_where_it_could_not_drive_through_a_move_across_lanes_beyond_it_waits_at
     assert decide(at_stop, blocked, GO_PROFILE) == (at_stop.front, KEEP_CLEAR)
     past = STANDING._replace(front=at_stop.front + 1.0, speed=5.0)
     assert decide(past, blocked, GO_PROFILE).stop_at == math.inf
+    # the light at the end of the move: it waits unless that stays open till it is there
+    lit = free._replace(beyond_line=45.0)
+    assert decide(at_stop, lit._replace(beyond_open=0.0), GO_PROFILE).kind == KEEP_CLEAR
+    assert decide(at_stop, lit._replace(beyond_open=4.0), GO_PROFILE).kind == KEEP_CLEAR
+    assert decide(at_stop, lit._replace(beyond_open=20.0), GO_PROFILE).stop_at == math.inf
 
 
 def test_a_merge_is_free_once_the_ego_is_in_ahead_of_the_foe_by_the_margin():

@@ -41,13 +41,14 @@ Keep-clear: the ego does not pass the junction's entry while the leader beyond i
 less than its length and minimum gap behind the junction's exit. Where the path moves
 across lanes on the short edge after the junction (``sumo.junctions.Beyond``), the ego
 also does not pass the first waiting place it can still stop at while it could not drive
-through that edge without standing there (``beyond_blocked``: the signal at its end asks
-for a stop, or a car stands in the way): standing in the move, its body lies across two
-lanes, and SUMO's drivers on the lane it moves into do not see it until SUMO has it on
-that lane (barcelona_grid, density 160, seed 1: the ego left a left turn's internal stop
-at d12 for C6n6, a 16 m chamfer whose lane 2 it enters and lane 0 it leaves by, stopped
-for the red at its end across lanes 1 and 0, and the car coming straight into lane 0
-hit it).
+through that edge without standing there: a car stands in the way (``beyond_blocked``), or
+the signal at its end closes (red, amber) before the ego, driving on slowly, would be at
+its stop line with GAP_MARGIN s to spare (``beyond_open``). Standing in the move, its body
+lies across two lanes, and SUMO's drivers on the lane it moves into do not see it until
+SUMO has it on that lane (barcelona_grid, density 160, seed 1: the ego left a left turn's
+internal stop at d12 for C6n6, a 16 m chamfer whose lane 2 it enters and lane 0 it leaves
+by, 5.5 s before the light at its end turned amber; it stopped across lanes 1 and 0, and
+the car coming straight into lane 0 hit it).
 
 Everything is in SI units; no SUMO here (see ``sumo.junctions`` for the network side).
 """
@@ -113,7 +114,11 @@ class Approach(NamedTuple):
     leader_speed: float = 0.0
     stops: tuple[float, ...] = ()
     priority: tuple[bool, ...] = ()  # per area; missing: True
-    beyond_blocked: bool = False  # see the module doc (keep-clear)
+    # keep-clear beyond (module doc): a car stands in the way there; the first stop line
+    # there (m, path arc length) and how long [s] its signals stay open
+    beyond_blocked: bool = False
+    beyond_line: float = math.inf
+    beyond_open: float = math.inf
 
 
 class Ego(NamedTuple):
@@ -237,7 +242,7 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     """Where the ego must wait for this junction, if anywhere (see the module doc)."""
     if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
         return Decision(approach.entry, KEEP_CLEAR)
-    if approach.beyond_blocked:
+    if approach.beyond_blocked or _closes_before(ego, approach, go):
         spot = next((spot for spot in waiting_spots(approach) if can_stop(ego, spot)), None)
         if spot is not None:
             return Decision(spot, KEEP_CLEAR)
@@ -254,6 +259,15 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
         if not all(area_free(ego, a, go) for a in stretch):
             return Decision(spot, YIELD if k == 0 else WAIT_INSIDE)
     return Decision()
+
+
+def _closes_before(ego: Ego, approach: Approach, go: GoProfile) -> bool:
+    """The signal beyond closes before the ego, driving on slowly (``go.slow_accel``),
+    reaches its stop line GAP_MARGIN s ahead of that."""
+    if approach.beyond_line == math.inf:
+        return False
+    reach = time_to(approach.beyond_line - ego.front, ego.speed, go.slow_accel, go.cap)
+    return reach + GAP_MARGIN > approach.beyond_open
 
 
 def _queued_beyond(ego: Ego, approach: Approach) -> bool:

@@ -38,11 +38,11 @@ import numpy as np
 import shapely
 
 from sumo_lpv.planning.junction import KEEP_CLEAR_SPEED, Approach, Area, Foe
-from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.sumo.backend import SumoBackend
+from sumo_lpv.sumo.conventions import STOP_STATES
 from sumo_lpv.sumo.network import CHANGE_ROOM, via_lanes
 
-STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
 LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
 SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is ahead of it
 
@@ -85,14 +85,14 @@ class SharedStart(NamedTuple):
 class Beyond(NamedTuple):
     """The stretch after a junction where the path moves across lanes on a short edge
     (module doc), up to ``until`` (m, path arc length: the edge's end plus the ego's length
-    and minimum gap, where its rear has left the move); the signals on the way, and the
+    and minimum gap, where its rear has left the move); the stop lines on the way, and the
     lanes where a car may stand in the ego's way: (lane ID, path arc length of the lane's
     start [m], the lane's length [m], and the stretch [m, path arc length] where a car on
     it is in the ego's way: on the edge, where the path comes within half the two widths
     of the lane)."""
 
     until: float
-    signals: tuple[tuple[str, int], ...]
+    lines: tuple[StopLine, ...]
     lanes: tuple[tuple[str, float, float, float, float], ...]
 
 
@@ -218,9 +218,8 @@ def _beyond(net, path: ReferencePath, labels, j: int, ego, room: float,
         if lane_id not in lanes:
             lanes[lane_id] = (float(s[i]), net.getLane(lane_id).getLength(), float(s[i]),
                               until)
-    signals = tuple((line.signal, line.link) for line in path.stop_lines_within(start,
-                                                                               until - start))
-    return Beyond(until, signals, tuple((lane_id, *at) for lane_id, at in lanes.items()))
+    return Beyond(until, tuple(path.stop_lines_within(start, until - start)),
+                  tuple((lane_id, *at) for lane_id, at in lanes.items()))
 
 
 def _merges_beyond(net, links: _JunctionLinks, ego, path: ReferencePath, labels, j: int,
@@ -491,16 +490,20 @@ class JunctionObserver:
                           for c in crossing.conflicts)
         else:
             areas = crossing.unwatched
-        return Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
-                        crossing.stops, crossing.priority,
-                        crossing.beyond is not None and self._blocked(crossing.beyond))
+        approach = Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
+                            crossing.stops, crossing.priority)
+        beyond = crossing.beyond
+        if beyond is None:
+            return approach
+        if beyond.lines:
+            line = beyond.lines[0]
+            approach = approach._replace(beyond_line=line.s, beyond_open=min(
+                self.backend.open_left(other.signal, other.link) for other in beyond.lines))
+        return approach._replace(beyond_blocked=self._blocked(beyond))
 
     def _blocked(self, beyond: Beyond) -> bool:
-        """The ego could not drive through ``beyond`` without standing in it: a signal on
-        the way asks for a stop, or a car slower than ``KEEP_CLEAR_SPEED`` stands in its
-        way there."""
-        if any(stopped_by_light(self._state(signal)) for signal in beyond.signals):
-            return True
+        """The ego could not drive through ``beyond`` without standing in it: a car slower
+        than ``KEEP_CLEAR_SPEED`` stands in its way there."""
         for lane, start, length, first, last in beyond.lanes:
             for car in self.backend.lane_vehicles(lane):
                 front = start + length - car.to_lane_end
