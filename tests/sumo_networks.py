@@ -259,33 +259,3 @@ def crossroads_behind_a_junction(folder: Path) -> Path:
     edges = "\n".join(edge(a, b, major) for a, b, major in pairs)
     return _netconvert(folder, "crossroads_behind_a_junction", nodes, edges,
                        "--no-turnarounds", "true")
-
-
-def move_across_chamfer(folder: Path, red_s: int = 40) -> Path:
-    """A left turn onto a short three-lane edge that a right turn leaves from its other
-    side: W->J1 (200 m, one lane) turns left at J1 onto lane 2 of J1->J2 (30 m between the
-    nodes, as a city grid's chamfer edge), which only its lane 0 leaves, right to R at J2
-    (200 m); S->J1 (200 m, two lanes) comes straight on into its lanes 0 and 1, and lanes 1
-    and 2 go straight on to N. J2's signal is red for ``red_s`` s first, then green."""
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "move_across_chamfer.tll.xml").write_text(
-        '<tlLogics>\n<tlLogic id="J2" type="static" programID="p" offset="0">\n'
-        f'  <phase duration="{red_s}" state="rrr"/>\n  <phase duration="1000" state="GGG"/>\n'
-        '</tlLogic>\n</tlLogics>\n')
-    (folder / "move_across_chamfer.con.xml").write_text(
-        "<connections>\n" + "\n".join(
-            f'<connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>'
-            for a, b, i, j in (("WJ1", "J1J2", 0, 2), ("SJ1", "J1J2", 0, 0),
-                               ("SJ1", "J1J2", 1, 1), ("J1J2", "J2R", 0, 0),
-                               ("J1J2", "J2N", 1, 0), ("J1J2", "J2N", 2, 1)))
-        + "\n</connections>\n")
-    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="{kind}"/>' for n, x, y, kind in
-                      (("W", -200, 0, "priority"), ("S", 0, -200, "priority"),
-                       ("J1", 0, 0, "priority"), ("J2", 0, 30, "traffic_light"),
-                       ("R", 200, 30, "priority"), ("N", 0, 230, "priority")))
-    edges = "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"/>'
-                      for a, b, n in (("W", "J1", 1), ("S", "J1", 2), ("J1", "J2", 3),
-                                      ("J2", "R", 1), ("J2", "N", 2)))
-    return _netconvert(folder, "move_across_chamfer", nodes, edges, "--no-turnarounds", "true",
-                       "--connection-files", "move_across_chamfer.con.xml",
-                       "--tllogic-files", "move_across_chamfer.tll.xml")

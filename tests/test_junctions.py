@@ -143,41 +143,6 @@ def test_keep_clear_waits_for_room_beyond_the_junction():
     assert decide(STANDING, moving, GO_PROFILE).stop_at == math.inf
 
 
-def test_where_it_could_not_drive_through_a_move_across_lanes_beyond_it_waits_at_a_spot():
-    """Keep-clear for a path that moves across lanes on the short edge after the junction:
-    at the first waiting place it can still stop at, the entry or an internal stop; once
-    past them all it is committed."""
-    free = left_turn(())
-    blocked = free._replace(beyond_blocked=True)
-    assert decide(STANDING, free, GO_PROFILE).stop_at == math.inf
-    assert decide(STANDING, blocked, GO_PROFILE) == (free.entry, KEEP_CLEAR)
-    at_stop = STANDING._replace(front=waiting_spots(free)[1])
-    assert decide(at_stop, blocked, GO_PROFILE) == (at_stop.front, KEEP_CLEAR)
-    past = STANDING._replace(front=at_stop.front + 1.0, speed=5.0)
-    assert decide(past, blocked, GO_PROFILE).stop_at == math.inf
-    # the light at the end of the move: it waits unless that stays open till it is there
-    lit = free._replace(beyond_line=45.0)
-    assert decide(at_stop, lit._replace(beyond_open=0.0), GO_PROFILE).kind == KEEP_CLEAR
-    assert decide(at_stop, lit._replace(beyond_open=4.0), GO_PROFILE).kind == KEEP_CLEAR
-    assert decide(at_stop, lit._replace(beyond_open=20.0), GO_PROFILE).stop_at == math.inf
-
-
-def test_a_merge_is_free_once_the_ego_is_in_ahead_of_the_foe_by_the_margin():
-    """Moving into the foes' lane ahead of them, the ego's occupancy ends as it enters (a
-    foe behind follows it); a foe arriving sooner, or standing near, holds it."""
-    merge = Area(10.0, 20.0, merge=True)
-    t_in, t_out = ego_window(STANDING, merge, GO_PROFILE)
-    behind = foe(90.0, LANE_SPEED)  # comes after the ego's entry, before its exit
-    assert t_in + GAP_MARGIN < foe_window(behind)[0] < t_out + GAP_MARGIN
-    assert area_free(STANDING, merge._replace(foes=(behind,)), GO_PROFILE)
-    assert not area_free(STANDING, merge._replace(merge=False, foes=(behind,)), GO_PROFILE)
-    sooner = foe(60.0, LANE_SPEED)
-    assert foe_window(sooner)[0] < t_in + GAP_MARGIN
-    assert not area_free(STANDING, merge._replace(foes=(sooner,)), GO_PROFILE)
-    assert not area_free(STANDING, merge._replace(foes=(foe(15.0, 0.0),)), GO_PROFILE)
-    assert area_free(STANDING, merge._replace(foes=(foe(80.0, 0.0),)), GO_PROFILE)
-
-
 def test_each_junction_is_counted_once_per_kind():
     counts = DecisionCounts()
     for _ in range(5):
@@ -245,27 +210,6 @@ def test_a_left_turn_across_oncoming_traffic_over_20_seeds(crossroads, tmp_path)
     waited = sum(d["junction_waited_in_junction"] + d["junction_yielded"] > 0
                  for d in decisions)
     assert waited >= 5  # the stream is dense enough to make it wait in many of them
-
-
-def test_the_ego_never_stands_across_the_lanes_of_a_short_edge_it_moves_across(tmp_path):
-    """A left turn onto a short edge whose other side a right turn leaves: the path moves
-    across two lanes there. While the light at its end is red, and while the cars that
-    came straight on into its lane 0 queue there, the ego waits before the junction (kept
-    clear), then merges ahead of them, never standing on that edge: standing in the move,
-    across two lanes, SUMO's drivers coming into lane 0 would not see it."""
-    import sumo_networks
-
-    net = sumo_networks.move_across_chamfer(tmp_path / "net", red_s=40)
-    stream = ('<flow id="straight" begin="0" end="90" period="6" from="SJ1" to="J2R" '
-              'departSpeed="max" departLane="best"/>')
-    summary, _ = drive(net, tmp_path / "run", flows(tmp_path, stream), 1,
-                          route=["WJ1", "J1J2", "J2R"], depart=5.0)
-    assert summary["collisions"] == 0, summary["collision_events"]
-    assert summary["status"] == "completed"
-    assert summary["junction_kept_clear"] >= 1
-    with open(tmp_path / "run" / "trajectory.csv", newline="") as f:
-        on_edge = [float(r["speed_mps"]) for r in csv.DictReader(f) if r["edge"] == "J1J2"]
-    assert on_edge and min(on_edge) > 0.5
 
 
 def test_the_ego_stays_behind_a_car_that_waits_to_turn_off_its_way(tmp_path):

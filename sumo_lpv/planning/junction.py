@@ -7,13 +7,6 @@ approach it. The ego's occupancy of an area is the time from its front bumper re
 ``GoProfile``); a foe's is from its earliest arrival (accelerating with ``FOE_ACCEL`` up to
 ``FOE_SPEED_FACTOR`` times its lane's limit) to its exit at no more than its present speed.
 An area is free when, for every foe that counts, the two windows are ``GAP_MARGIN`` s apart.
-In a merge area (the ego moves into the foes' lane ahead of them, ``sumo.junctions``) the
-ego's occupancy ends as it enters: from there on a foe behind follows it, as behind a car
-changing lanes ahead of it (it sees the ego once SUMO has it on its lane), so a foe that
-comes GAP_MARGIN s after the ego's entry is a follower at that headway (with the whole
-passage counted, a stream every 6 s never let it in). A standing foe counts as any other,
-by its earliest arrival: a queue that the green had just set off caught up with the ego in
-the move.
 
 Foes that count: those with priority over the ego, and those that must yield to it but
 are not visibly going to stop. A foe that a red or amber light stops does so whether it
@@ -38,17 +31,7 @@ left-turners leave with a PET of 1.2-1.9 s. The ego may pass a
 waiting place only when every area up to the next waiting place is free; once it cannot
 stop before a waiting place (``emergency_decel``) it is committed to the areas behind it.
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
-less than its length and minimum gap behind the junction's exit. Where the path moves
-across lanes on the short edge after the junction (``sumo.junctions.Beyond``), the ego
-also does not pass the first waiting place it can still stop at while it could not drive
-through that edge without standing there: a car stands in the way (``beyond_blocked``), or
-the signal at its end closes (red, amber) before the ego, driving on slowly, would be at
-its stop line with GAP_MARGIN s to spare (``beyond_open``). Standing in the move, its body
-lies across two lanes, and SUMO's drivers on the lane it moves into do not see it until
-SUMO has it on that lane (barcelona_grid, density 160, seed 1: the ego left a left turn's
-internal stop at d12 for C6n6, a 16 m chamfer whose lane 2 it enters and lane 0 it leaves
-by, 5.5 s before the light at its end turned amber; it stopped across lanes 1 and 0, and
-the car coming straight into lane 0 hit it).
+less than its length and minimum gap behind the junction's exit.
 
 Everything is in SI units; no SUMO here (see ``sumo.junctions`` for the network side).
 """
@@ -93,13 +76,11 @@ class Foe(NamedTuple):
 
 
 class Area(NamedTuple):
-    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses; ``merge``:
-    one where the ego moves into the foes' lane ahead of them (see ``area_free``)."""
+    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses."""
 
     enter: float
     exit: float
     foes: tuple[Foe, ...] = ()
-    merge: bool = False
 
 
 class Approach(NamedTuple):
@@ -114,11 +95,6 @@ class Approach(NamedTuple):
     leader_speed: float = 0.0
     stops: tuple[float, ...] = ()
     priority: tuple[bool, ...] = ()  # per area; missing: True
-    # keep-clear beyond (module doc): a car stands in the way there; the first stop line
-    # there (m, path arc length) and how long [s] its signals stay open
-    beyond_blocked: bool = False
-    beyond_line: float = math.inf
-    beyond_open: float = math.inf
 
 
 class Ego(NamedTuple):
@@ -189,8 +165,6 @@ def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
     if not area.foes:
         return True
     t_in, t_out = ego_window(ego, area, go)
-    if area.merge:
-        t_out = t_in
     for foe in area.foes:
         if will_stop(foe):
             continue
@@ -242,10 +216,6 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     """Where the ego must wait for this junction, if anywhere (see the module doc)."""
     if can_stop(ego, approach.entry) and _queued_beyond(ego, approach):
         return Decision(approach.entry, KEEP_CLEAR)
-    if approach.beyond_blocked or _closes_before(ego, approach, go):
-        spot = next((spot for spot in waiting_spots(approach) if can_stop(ego, spot)), None)
-        if spot is not None:
-            return Decision(spot, KEEP_CLEAR)
     if not any(area.foes for area in approach.areas):
         return Decision()
     approach = from_internal_stops(approach)
@@ -259,15 +229,6 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
         if not all(area_free(ego, a, go) for a in stretch):
             return Decision(spot, YIELD if k == 0 else WAIT_INSIDE)
     return Decision()
-
-
-def _closes_before(ego: Ego, approach: Approach, go: GoProfile) -> bool:
-    """The signal beyond closes before the ego, driving on slowly (``go.slow_accel``),
-    reaches its stop line GAP_MARGIN s ahead of that."""
-    if approach.beyond_line == math.inf:
-        return False
-    reach = time_to(approach.beyond_line - ego.front, ego.speed, go.slow_accel, go.cap)
-    return reach + GAP_MARGIN > approach.beyond_open
 
 
 def _queued_beyond(ego: Ego, approach: Approach) -> bool:

@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import importlib
 import itertools
-import math
 import os
 import sys
 import tempfile
@@ -21,7 +20,6 @@ from typing import IO, Any, NamedTuple, Protocol
 from sumo_lpv.errors import SimulationError, one_line
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.conventions import (
-    STOP_STATES,
     cog_to_front_bumper,
     front_bumper_to_cog,
     sumo_angle_to_yaw,
@@ -198,11 +196,6 @@ class SumoBackend(Protocol):
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
 
-    def open_left(self, tls_id: str, link_index: int) -> float:
-        """How long [s] one link of a traffic light stays open (any state but red, amber,
-        red-amber) from now, by its program's phase durations (0: not open; inf: open in
-        every phase)."""
-
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""
 
@@ -248,8 +241,6 @@ class ApiBackend:
         # (moveToXY and setSpeed act in the next one)
         self._on_lanes: dict[str, list[LaneVehicle]] = {}
         self._signals: dict[str, str] = {}  # the state of each traffic light asked about
-        # (traffic light, program) -> its phases' (duration [s], state)
-        self._programs: dict[tuple[str, str], tuple[tuple[float, str], ...]] = {}
         self._index_lanes = False  # see ``index_lanes``
         self._occupied: set[str] | None = None  # lanes holding a vehicle (None: unread)
         self._shapes: dict[str, tuple[tuple[float, float], ...]] = {}  # of hinted lanes
@@ -541,30 +532,6 @@ class ApiBackend:
             state = self._signals[tls_id] = \
                 self.api.trafficlight.getRedYellowGreenState(tls_id)
         return state[link_index]
-
-    def open_left(self, tls_id: str, link_index: int) -> float:
-        """How long [s] one link of a traffic light stays open (any state but red, amber,
-        red-amber) from now, by its program's phase durations (0: not open; inf: open in
-        every phase). An actuated program's phases may end sooner or later than their
-        durations say."""
-        if self.link_state(tls_id, link_index) in STOP_STATES:
-            return 0.0
-        tl = self.api.trafficlight
-        program = tl.getProgram(tls_id)
-        phases = self._programs.get((tls_id, program))
-        if phases is None:
-            logic = next(logic for logic in tl.getAllProgramLogics(tls_id)
-                         if logic.programID == program)
-            phases = self._programs[(tls_id, program)] = tuple(
-                (phase.duration, phase.state) for phase in logic.phases)
-        now = tl.getPhase(tls_id)
-        left = tl.getNextSwitch(tls_id) - self.time()
-        for k in range(1, len(phases)):
-            duration, state = phases[(now + k) % len(phases)]
-            if state[link_index] in STOP_STATES:
-                return left
-            left += duration
-        return math.inf
 
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""

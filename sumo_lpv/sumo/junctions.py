@@ -18,14 +18,6 @@ is the stretch of its internal lanes nearest to those points. Foes are watched o
 link's internal lanes, its incoming lane and the lanes feeding that one, each counted only
 when its route takes it over that link, and, where the foe link leads onto the edge the ego
 leaves the junction on, on its lane there until their rear has left the area.
-
-Where the path moves across lanes on the short edge it leaves the junction by (shorter than
-``network.CHANGE_ROOM``: the centre-line's fixed move, e.g. a left turn onto a 16 m chamfer
-followed by a right turn), the links of the junction into the lanes it moves into are
-merging foes too, though SUMO's response bits have none (they lead to other lanes): their
-areas lie on that edge, where the path comes within half the two widths of their lanes, and
-the ego yields to them (it changes lanes). That edge is ``Beyond``: the ego must not stand
-in it (``planning.junction``, keep-clear).
 """
 
 from __future__ import annotations
@@ -37,12 +29,12 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from sumo_lpv.planning.junction import KEEP_CLEAR_SPEED, Approach, Area, Foe
-from sumo_lpv.planning.reference_path import ReferencePath, StopLine
+from sumo_lpv.planning.junction import Approach, Area, Foe
+from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import SumoBackend
-from sumo_lpv.sumo.conventions import STOP_STATES
-from sumo_lpv.sumo.network import CHANGE_ROOM, via_lanes
+from sumo_lpv.sumo.network import via_lanes
 
+STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
 LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
 SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is ahead of it
 
@@ -67,7 +59,6 @@ class Conflict(NamedTuple):
     signal: tuple[str, int] | None  # the foe link's (signal, link index)
     foe_yields: bool  # by the junction's response bits, signals aside
     lanes: frozenset[str]  # of the watches
-    merge: bool = False  # a link into a lane the path moves into beyond (``_merges_beyond``)
 
 
 class SharedStart(NamedTuple):
@@ -80,20 +71,6 @@ class SharedStart(NamedTuple):
     ends: tuple[float, ...]
     path_s: np.ndarray
     off_path: np.ndarray
-
-
-class Beyond(NamedTuple):
-    """The stretch after a junction where the path moves across lanes on a short edge
-    (module doc), up to ``until`` (m, path arc length: the edge's end plus the ego's length
-    and minimum gap, where its rear has left the move); the stop lines on the way, and the
-    lanes where a car may stand in the ego's way: (lane ID, path arc length of the lane's
-    start [m], the lane's length [m], and the stretch [m, path arc length] where a car on
-    it is in the ego's way: on the edge, where the path comes within half the two widths
-    of the lane)."""
-
-    until: float
-    lines: tuple[StopLine, ...]
-    lanes: tuple[tuple[str, float, float, float, float], ...]
 
 
 class Crossing(NamedTuple):
@@ -112,14 +89,11 @@ class Crossing(NamedTuple):
     watched: frozenset[str] = frozenset()  # the lanes of the conflicts' watches
     priority: tuple[bool, ...] = ()  # per conflict: its foe link has priority
     unwatched: tuple[Area, ...] = ()  # the conflicts' areas, none with a foe
-    beyond: Beyond | None = None
 
 
-def crossings(net, path: ReferencePath, ego_width: float, room: float = 0.0) -> list[Crossing]:
+def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
     """The junctions of ``path`` with their conflict areas (sumolib network ``net``; what
-    does not depend on the path is worked out once per junction, ``_links``) for an ego
-    ``ego_width`` m wide that needs ``room`` m (its length and minimum gap) to stand
-    beyond a ``Beyond``."""
+    does not depend on the path is worked out once per junction, ``_links``)."""
     s = path.path.s
     labels = [path.label(float(v)) for v in s]
     inside = np.array([edge.startswith(":") for edge, _ in labels])
@@ -133,22 +107,21 @@ def crossings(net, path: ReferencePath, ego_width: float, room: float = 0.0) -> 
         while j < len(s) and inside[j]:
             j += 1
         if k > 0 and j < len(s):
-            crossing = _crossing(net, path, labels, k, j, ego_width, room)
+            crossing = _crossing(net, path, labels, k, j, ego_width)
             if crossing is not None:
                 found.append(crossing)
         k = j
     return found
 
 
-def _crossing(net, path: ReferencePath, labels, k: int, j: int, ego_width: float,
-              room: float) -> Crossing | None:
+def _crossing(net, path: ReferencePath, labels, k: int, j: int,
+              ego_width: float) -> Crossing | None:
     """The junction whose internal lanes the path points k..j-1 follow."""
     node = net.getEdge(labels[k - 1][0]).getToNode()
     via = "{}_{}".format(*labels[k])
     links = _links(net, node)
     ego = links.by_via.get(via)
-    beyond = _beyond(net, path, labels, j, ego, room, ego_width) if ego is not None else None
-    if ego is None or not (links.has_foes or beyond is not None):
+    if ego is None or not links.has_foes:
         return None
     xy = np.column_stack((path.path.x[k:j], path.path.y[k:j]))
     points = shapely.points(xy)
@@ -159,8 +132,6 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int, ego_width: float
                              labels[j][0])
         if conflict is not None:
             conflicts.append(conflict)
-    if beyond is not None:
-        conflicts += _merges_beyond(net, links, ego, path, labels, j, ego_width)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
     splits = [float(s[i]) for i in range(1, j - k) if labels[k + i] != labels[k + i - 1]]
     through = shapely.LineString(np.column_stack((path.path.x[k - 1:j + 1],
@@ -172,79 +143,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int, ego_width: float
                     frozenset(lane for link in shared for lane in link.lanes),
                     frozenset().union(*(c.lanes for c in conflicts)),
                     tuple(not c.foe_yields for c in conflicts),
-                    tuple(Area(c.enter, c.exit, (), c.merge) for c in conflicts), beyond)
-
-
-def _moves_across(net, labels, j: int, ego) -> bool:
-    """The path, leaving the junction by link ``ego`` at point ``j``, moves across lanes
-    on the edge it enters, an edge too short to wait on for a gap (module doc)."""
-    if j >= len(labels):
-        return False
-    edge, lane = labels[j]
-    to = ego.getToLane()
-    return (to.getEdge().getID() == edge and to.getIndex() != lane
-            and net.getEdge(edge).getLength() < CHANGE_ROOM)
-
-
-def _beyond(net, path: ReferencePath, labels, j: int, ego, room: float,
-            ego_width: float) -> Beyond | None:
-    """The ``Beyond`` of the path leaving a junction by link ``ego`` at point ``j``, if
-    it moves across lanes on the edge after it (``_moves_across``): that edge, and the
-    ego's room beyond its end, where the move is done. Not on over a second such edge after
-    the next junction (barcelona_grid's d12 -> C6n6 -> g6_6 -> R6e6 -> d13): the ego would
-    wait before the first junction for two lights that need not be green together; where
-    the next junction stops it (its keep-clear, its foes), it stands at the end of the
-    first move, nearly in its new lane."""
-    if not _moves_across(net, labels, j, ego):
-        return None
-    s = path.path.s
-    m = j
-    while m < len(s) and labels[m][0] == labels[j][0]:
-        m += 1
-    start, end = float(s[j]), float(s[min(m, len(s) - 1)])
-    until = end + room
-    on_edge = shapely.points(np.column_stack((path.path.x[j:m], path.path.y[j:m])))
-    lanes: dict[str, tuple[float, float, float, float]] = {}
-    for lane in net.getEdge(labels[j][0]).getLanes():  # where the move runs across it
-        near = shapely.distance(on_edge, shapely.LineString(lane.getShape())) \
-            < 0.5 * (ego_width + lane.getWidth())
-        if near.any():
-            lanes[lane.getID()] = (start, lane.getLength(), float(s[j:m][near].min()),
-                                   until if near[-1] else float(s[j:m][near].max()))
-    for i in range(m, len(s)):  # the ego's room beyond the edge
-        if s[i] >= until:
-            break
-        lane_id = "{}_{}".format(*labels[i])
-        if lane_id not in lanes:
-            lanes[lane_id] = (float(s[i]), net.getLane(lane_id).getLength(), float(s[i]),
-                              until)
-    return Beyond(until, tuple(path.stop_lines_within(start, until - start)),
-                  tuple((lane_id, *at) for lane_id, at in lanes.items()))
-
-
-def _merges_beyond(net, links: _JunctionLinks, ego, path: ReferencePath, labels, j: int,
-                   ego_width: float) -> list[Conflict]:
-    """The areas on the edge after the junction of the links into the lanes the path
-    moves into there (module doc), each from the edge's start, where the move across
-    begins: the planner slows the ego down for a car beside it on the lane it moves into,
-    so a car that passed just before the ego came near its lane had it stand in the move;
-    the ego yields to them."""
-    edge_id, lane = labels[j]
-    m = j
-    while m < len(labels) and labels[m][0] == edge_id:
-        m += 1
-    points = shapely.points(np.column_stack((path.path.x[j:m], path.path.y[j:m])))
-    low, high = sorted((lane, ego.getToLane().getIndex()))
-    found = []
-    for link in links.into(edge_id):
-        if link is ego or not low <= link.getToLane().getIndex() <= high \
-                or link.getToLane() == ego.getToLane():
-            continue
-        conflict = _conflict(links.side(net, link, onto=True), False, points,
-                             path.path.s[j:m], ego_width, edge_id)
-        if conflict is not None:  # from the edge's start, where the move begins
-            found.append(conflict._replace(enter=float(path.path.s[j]), merge=True))
-    return found
+                    tuple(Area(c.enter, c.exit) for c in conflicts))
 
 
 class _LinkLine(NamedTuple):
@@ -323,10 +222,6 @@ class _JunctionLinks:
         """The links with internal lanes that leave ``lane``."""
         return [c for c in self._conns if c.getFromLane() == lane and c.getViaLaneID()]
 
-    def into(self, edge: str) -> list:
-        """The links with internal lanes onto ``edge``."""
-        return [c for c in self._conns if c.getTo().getID() == edge and c.getViaLaneID()]
-
     def line(self, net, conn) -> _LinkLine:
         found = self._lines.get(conn)
         if found is None:
@@ -341,18 +236,12 @@ class _JunctionLinks:
                     line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP)))
         return found
 
-    def side(self, net, foe, onto: bool = False) -> _FoeSide:
-        """The foe link's ``_FoeSide``; ``onto``: its line goes on along the lane it leads
-        to (``_merges_beyond``)."""
-        found = self._sides.get((foe, onto))
+    def side(self, net, foe) -> _FoeSide:
+        found = self._sides.get(foe)
         if found is None:
             incoming = foe.getFromLane()
-            link = self.line(net, foe)
-            if onto:
-                link = link._replace(line=shapely.LineString(np.vstack((
-                    shapely.get_coordinates(link.line), foe.getToLane().getShape()))))
-            found = self._sides[(foe, onto)] = _FoeSide(
-                link, incoming.getID(), incoming.getLength(),
+            found = self._sides[foe] = _FoeSide(
+                self.line(net, foe), incoming.getID(), incoming.getLength(),
                 incoming.getEdge().getID(), foe.getTo().getID(), foe.getToLane().getID(),
                 foe.getToLane().getLength(), _feeders(net, incoming),
                 incoming.getSpeed(), _signal(foe))
@@ -486,31 +375,12 @@ class JunctionObserver:
         """The crossing's areas with their foes now (leader rear, m path arc length)."""
         if self.backend.may_hold_vehicles(crossing.watched):
             ego_state = self._state(crossing.signal)
-            areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state), c.merge)
+            areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state))
                           for c in crossing.conflicts)
         else:
             areas = crossing.unwatched
-        approach = Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
-                            crossing.stops, crossing.priority)
-        beyond = crossing.beyond
-        if beyond is None:
-            return approach
-        if beyond.lines:
-            line = beyond.lines[0]
-            approach = approach._replace(beyond_line=line.s, beyond_open=min(
-                self.backend.open_left(other.signal, other.link) for other in beyond.lines))
-        return approach._replace(beyond_blocked=self._blocked(beyond))
-
-    def _blocked(self, beyond: Beyond) -> bool:
-        """The ego could not drive through ``beyond`` without standing in it: a car slower
-        than ``KEEP_CLEAR_SPEED`` stands in its way there."""
-        for lane, start, length, first, last in beyond.lanes:
-            for car in self.backend.lane_vehicles(lane):
-                front = start + length - car.to_lane_end
-                if (car.vehicle_id != self.vehicle_id and car.speed < KEEP_CLEAR_SPEED
-                        and front - car.length < last and front > first):
-                    return True
-        return False
+        return Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
+                        crossing.stops, crossing.priority)
 
     def _foes(self, conflict: Conflict, ego_state: str) -> tuple[Foe, ...]:
         """The cars on the conflict's watched lanes that have not left its area (the ego's
