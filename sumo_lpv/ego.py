@@ -35,12 +35,12 @@ from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
 from sumo_lpv.plant_io import Robustness, plant_io, reset_io
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
+from sumo_lpv.sumo.conventions import STOP_STATES
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
 MAX_CURVATURE_SHARE = 0.7  # of the curvature at full steering, for the reference path
 SHARP_TOLERANCE = 1.1  # a path left sharper than this times its limit cannot be driven
-STOP_STATES = "rRyYu"  # SUMO link states the planner may have to stop for
 COMPLETION_DISTANCE = 5.0  # m from the end of the route, standing
 END_MARGIN = 0.5  # m, front bumper to the end of the route where the ego stops
 OFF_LANE = 1.6  # m from a lane's centre: half a lane

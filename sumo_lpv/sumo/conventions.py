@@ -2,12 +2,15 @@
 
 SUMO angles are navigation degrees: 0 = north, clockwise. Inside sumo-lpv yaw is in
 radians, counter-clockwise from the world x axis (east). SUMO positions a vehicle by its
-front bumper; the plant's state is at the CoG.
+front bumper; the plant's state is at the CoG. Signal states are SUMO's letters.
 """
 
 from __future__ import annotations
 
 import math
+
+# SUMO link states that close a link: red, amber, red-amber (a car stops for them if it can)
+STOP_STATES = "rRyYu"
 
 
 def yaw_to_sumo_angle(yaw: float) -> float:

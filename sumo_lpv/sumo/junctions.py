@@ -32,9 +32,9 @@ import shapely
 from sumo_lpv.planning.junction import Approach, Area, Foe
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import SumoBackend
+from sumo_lpv.sumo.conventions import STOP_STATES
 from sumo_lpv.sumo.network import via_lanes
 
-STOP_STATES = "rRyYu"  # a foe showing these stops (if it can: planning.junction)
 LINK_STEP = 0.25  # m, between the points of a link of the incoming lane that are looked up
 SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is ahead of it
 
