@@ -41,6 +41,12 @@ gap never comes it waits there, in its lane, for one; while it waits it keeps SW
 to a slow leader. No lateral move starts while a car is beside it on the target lane.
 Changes across two lanes at once, and those on edges too short to wait on (the short links
 of the Diagonal's junctions), keep the fixed move (with the planner's side constraint).
+Known weakness: stopped inside such a move, the ego stands across two lanes, and SUMO's
+drivers on the lane it moves into do not see it until SUMO has it on that lane
+(barcelona_grid, density 160, seed 1: stopped for the amber at the end of C6n6, a 16 m
+chamfer crossed from lane 2 to lane 0, it was hit by a car coming straight into lane 0).
+Waiting before the junction until it can drive through was tried and reverted (the
+history has it): the amber still caught it, and it held the ego where SUMO's driver passes.
 
 Why not (only) the other fix, a lane plan that moves into the turn lane as early as it can:
 an earlier change still comes at a fixed place, where a car may be alongside as well; it
