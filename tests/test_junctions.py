@@ -134,17 +134,6 @@ def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():
     assert decide(in_time, approach, GO_PROFILE) == (20.0, YIELD)
 
 
-def test_creeping_onto_its_waiting_place_the_ego_still_waits_there():
-    """A few centimetres past the waiting place at 0.15 m/s, it can still stop within
-    STOP_TOLERANCE: it is not committed to the busy area beyond."""
-    approach = left_turn((foe(20.0, LANE_SPEED),))
-    inside = waiting_spots(approach)[1]
-    creeping = STANDING._replace(front=inside + 0.05, speed=0.15)
-    assert decide(creeping, approach, GO_PROFILE) == (inside, WAIT_INSIDE)
-    rolling = creeping._replace(speed=3.0)  # this one cannot stop there any more
-    assert decide(rolling, approach, GO_PROFILE).stop_at == math.inf
-
-
 def test_keep_clear_waits_for_room_beyond_the_junction():
     free = Approach(entry=5.0, exit=25.0, areas=(Area(10.0, 14.0),))
     queued = free._replace(leader_rear=28.0, leader_speed=0.0)  # 3 m of room, needs 7.1

@@ -192,14 +192,11 @@ def waiting_spots(approach: Approach) -> list[float]:
 
 
 def can_stop(ego: Ego, at: float) -> bool:
-    """The ego can stop its front bumper at ``at`` (m) with its braking limit, or up to
-    STOP_TOLERANCE m past it (the planner's own test, ``local_planner.plan_target``).
-    Without that tolerance in the braking distance, a car creeping onto its waiting place at
-    0.15 m/s, a few centimetres past it, counted as committed and set off into a busy area
-    (barcelona_grid, density 120, seeds 6 and 10, Stanley: hit at d12's left turn)."""
+    """The ego can stop its front bumper at ``at`` (m) with its braking limit (the
+    planner's own test; a standing car up to STOP_TOLERANCE m past it counts)."""
     room = at - ego.front
     return (room > -STOP_TOLERANCE
-            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * (room + STOP_TOLERANCE))
+            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * max(room, 1e-3))
 
 
 def from_internal_stops(approach: Approach) -> Approach:

@@ -18,7 +18,6 @@ import numpy as np
 from numba import njit
 
 from sumo_lpv.jit import bind
-from sumo_lpv.planning.junction import STOP_TOLERANCE
 from sumo_lpv.planning.reference import ReferencePoint, reference_point
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.planning.slip import NO_SLIP, SteadySlip
@@ -148,13 +147,12 @@ def plan_target(plan, c):
                 or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
             stop_at = min(stop_at, line)
-    # a junction conflict where a priority foe comes: wait before it if braking can (up to
-    # junction.STOP_TOLERANCE past it, as the junction's own test), approaching it slowly
-    # enough (WAIT_APPROACH_TIME)
+    # a junction conflict where a priority foe comes: wait before it if braking can,
+    # approaching it slowly enough (WAIT_APPROACH_TIME)
     wait_area = np.inf
     if c.yield_distance < np.inf:
         line = c.s_ego + c.yield_distance - lim.stop_line_margin
-        if v * v <= 2.0 * lim.emergency_decel * max(line - s + STOP_TOLERANCE, 0.0):
+        if v * v <= 2.0 * lim.emergency_decel * max(line - s, 1e-3):
             stop_at = min(stop_at, line)
             wait_area = line + WAIT_AREA_GAP
     # leaders (ahead, and on the lane changed to, so the change merges behind them):
