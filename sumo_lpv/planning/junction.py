@@ -193,7 +193,13 @@ def waiting_spots(approach: Approach) -> list[float]:
 
 def can_stop(ego: Ego, at: float) -> bool:
     """The ego can stop its front bumper at ``at`` (m) with its braking limit (the
-    planner's own test; a standing car up to STOP_TOLERANCE m past it counts)."""
+    planner's own test; a standing car up to STOP_TOLERANCE m past it counts).
+
+    Known weakness: a car still creeping (0.15 m/s) a few centimetres past the place counts
+    as committed, and goes into the areas behind it however busy (barcelona_grid, density
+    120, seeds 6 and 10, Stanley: hit at d12's left turn). Counting the tolerance here and in
+    the planner's yield stop (the history has it) also moved a planned lane change's wait,
+    which shares that stop, and LPV was then hit changing lanes (density 80, seed 5)."""
     room = at - ego.front
     return (room > -STOP_TOLERANCE
             and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * max(room, 1e-3))
