@@ -310,9 +310,11 @@ class EgoDriver(Ego):
         if self.lanes is None or not self.lanes.keeps_room(sur.edge, sur.lane_index):
             return traffic
         margin = self.planner_config.stop_line_margin
-        return traffic._replace(
-            leader_gap=sur.leader_gap - self._swing_out_room(sur),
-            yield_distance=min(traffic.yield_distance, self._room_stop - front + margin))
+        traffic = traffic._replace(leader_gap=sur.leader_gap - self._swing_out_room(sur))
+        room_stop = self._room_stop - front + margin
+        if room_stop < traffic.yield_distance:
+            return traffic._replace(yield_distance=room_stop, yield_tolerance=0.0)
+        return traffic
 
     def _swing_out_room(self, sur: Surroundings) -> float:
         """The room [m] to keep, beyond the usual gap, behind a slow leader to pull out from
@@ -329,14 +331,18 @@ class EgoDriver(Ego):
         """``traffic_of`` with the stop the junctions ahead ask for, or the place to wait
         for a planned lane change's gap (``change_wait``, from ``_change_wait``), the nearer
         (the planner stops ``stop_line_margin`` before it: given that much further, the
-        front bumper stops at the stop itself)."""
+        front bumper stops at the stop itself); a junction's stop with its STOP_TOLERANCE
+        (``junction.can_stop``), a lane change's wait without one."""
         traffic = traffic_of(sur, light)
         front = self.s + self.front
         stop = math.inf
         if self.junctions is not None:
             stop = self.junctions.stop_at(front, float(self.plant.x[3]), sur)
-        return traffic._replace(yield_distance=min(
-            stop - front + self.planner_config.stop_line_margin, change_wait))
+        at_junction = stop - front + self.planner_config.stop_line_margin
+        if at_junction < change_wait:
+            return traffic._replace(yield_distance=at_junction,
+                                    yield_tolerance=junction.STOP_TOLERANCE)
+        return traffic._replace(yield_distance=change_wait)
 
     def _change_wait(self, sur: Surroundings) -> float:
         """Metres from the front bumper to where the ego waits for a planned lane change's

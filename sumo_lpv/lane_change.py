@@ -47,6 +47,10 @@ drivers on the lane it moves into do not see it until SUMO has it on that lane
 chamfer crossed from lane 2 to lane 0, it was hit by a car coming straight into lane 0).
 Waiting before the junction until it can drive through was tried and reverted (the
 history has it): the amber still caught it, and it held the ego where SUMO's driver passes.
+Since the planner drops behind a follower on the lane it moves into for as long as its
+body is still in its own lane (``sumo.backend.gap_behind_follower``; the sign was wrong
+before), that case has not come again, but only because the ego reached C6n6 29 s earlier
+on that seed: the weakness is still there.
 
 Why not (only) the other fix, a lane plan that moves into the turn lane as early as it can:
 an earlier change still comes at a fixed place, where a car may be alongside as well; it

@@ -15,6 +15,7 @@ from sumo_lpv.ego import planner_limits
 from sumo_lpv.inner_loop import InnerLoop
 from sumo_lpv.jit import bind
 from sumo_lpv.outputs import TrajectoryWriter
+from sumo_lpv.planning.junction import STOP_TOLERANCE
 from sumo_lpv.planning.local_planner import (
     WAIT_APPROACH_TIME,
     WAIT_AREA_GAP,
@@ -147,6 +148,21 @@ def test_planner_stops_for_a_red_light_ahead(gap):
                                       light_state="r", light_id="J"))
     assert planner.target[2] == pytest.approx(50.0 + 40.0 - planner.limits.stop_line_margin)
     planner.update(50.0, 6.0, Traffic(leader_gap=gap, leader_speed=6.0))
+    assert planner.target[2] == pytest.approx(planner.end)
+
+
+def test_a_junction_stop_holds_a_car_creeping_just_past_it_a_lane_wait_does_not():
+    """A car 5 cm past its stop at 0.15 m/s: a junction's stop (with its STOP_TOLERANCE, as
+    ``junction.can_stop`` counts it) still holds it; a lane change's wait (no tolerance)
+    does not, so the change goes on from there."""
+    planner = _setup()[2]
+    margin = planner.limits.stop_line_margin
+    planner.car[:] = (50.05, 0.15, 0.0)
+    junction_stop = Traffic(yield_distance=margin - 0.05,
+                            yield_tolerance=STOP_TOLERANCE)
+    planner.update(50.05, 0.15, junction_stop)
+    assert planner.target[2] == pytest.approx(50.0)
+    planner.update(50.05, 0.15, junction_stop._replace(yield_tolerance=0.0))
     assert planner.target[2] == pytest.approx(planner.end)
 
 

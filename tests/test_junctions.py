@@ -85,6 +85,21 @@ def test_a_yielding_foe_counts_only_when_it_will_not_stop_in_time():
                          GO_PROFILE)
 
 
+def test_a_yielding_foe_is_trusted_only_if_it_could_stop_on_noticing_the_ego_late():
+    """A turner 40 m before the area at 7.3 m/s needs 0.67 m/s^2 to stop, but driving on
+    until the standing ego reaches the area 26 m ahead, it would be 2 m before it: it
+    counts. One 100 m away at 13 m/s could still stop with FOE_MAX_DECEL then: trusted."""
+    area = Area(26.0, 36.0)
+    turner = foe(40.0, 7.3, must_yield=True)
+    left = turner.to_enter - turner.speed * ego_window(STANDING, area, GO_PROFILE)[0]
+    assert 0.0 < left < 2.0
+    assert not area_free(STANDING, area._replace(foes=(turner,)), GO_PROFILE)
+    far = foe(100.0, 13.0, must_yield=True)
+    assert area_free(STANDING, area._replace(foes=(far,)), GO_PROFILE)
+    assert not area_free(STANDING, area._replace(foes=(far._replace(must_yield=False),)),
+                         GO_PROFILE)
+
+
 def left_turn(oncoming: tuple[Foe, ...]) -> Approach:
     """A left turn: a minor road's area near the entry, then the oncoming lane, whose
     area SUMO's internal stop (at 21 m) overlaps a little."""
@@ -132,6 +147,17 @@ def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():
     assert decide(fast_and_close, approach, GO_PROFILE).stop_at == math.inf
     in_time = STANDING._replace(front=0.0, speed=12.0)
     assert decide(in_time, approach, GO_PROFILE) == (20.0, YIELD)
+
+
+def test_creeping_onto_its_waiting_place_the_ego_still_waits_there():
+    """A few centimetres past the waiting place at 0.15 m/s, it can still stop within
+    STOP_TOLERANCE: it is not committed to the busy area beyond."""
+    approach = left_turn((foe(20.0, LANE_SPEED),))
+    inside = waiting_spots(approach)[1]
+    creeping = STANDING._replace(front=inside + 0.05, speed=0.15)
+    assert decide(creeping, approach, GO_PROFILE) == (inside, WAIT_INSIDE)
+    rolling = creeping._replace(speed=3.0)  # this one cannot stop there any more
+    assert decide(rolling, approach, GO_PROFILE).stop_at == math.inf
 
 
 def test_keep_clear_waits_for_room_beyond_the_junction():

@@ -33,7 +33,12 @@ from sumo_lpv.lane_change import (
 from sumo_lpv.planning.progress import FOE, LANE_GAP, waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
-from sumo_lpv.sumo.backend import LaneVehicle, NeighbourLane
+from sumo_lpv.sumo.backend import (
+    LaneVehicle,
+    NeighbourLane,
+    gap_behind_follower,
+    over_the_line,
+)
 from sumo_lpv.sumo.network import (
     CHANGE_ROOM,
     Centerline,
@@ -126,6 +131,23 @@ def test_a_fast_follower_close_behind_on_the_target_lane_is_waited_for():
              for t in np.arange(0.0, 5.0, 0.1)]
     assert close == [None] * len(close) and chooser.wants  # still wants the lane
     assert chooser.choose(5.0, _own(), [_free_left(150.0, 13.0)], THROUGH, 0) == 1
+
+
+@pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])
+def test_a_follower_beside_is_dropped_behind_by_its_whole_length_and_gap(gap):
+    """The ego's front bumper (rear at 0, 4.6 m long) to the rear bumper of a 5 m car
+    whose front bumper is ``gap`` m behind the ego's rear: behind it, however far."""
+    follower_rear = -gap - 5.0
+    assert gap_behind_follower(gap, 4.6, 5.0) == pytest.approx(follower_rear - 4.6)
+    assert gap_behind_follower(gap, 4.6, 5.0) < 0.0
+
+
+def test_a_body_over_the_line_is_over_it_on_its_own_side_only():
+    """1.8 m wide on a 3.2 m lane: the body reaches the left line 0.7 m left of the centre."""
+    assert not over_the_line(0.6, 1, 1.8, 3.2)
+    assert over_the_line(0.8, 1, 1.8, 3.2)
+    assert not over_the_line(0.8, -1, 1.8, 3.2)
+    assert over_the_line(-0.8, -1, 1.8, 3.2)
 
 
 @pytest.mark.parametrize("through", [{0: 0.0}, {0: 0.0, 1: 1.0}])

@@ -15,7 +15,13 @@ sees the ego or not: it is trusted when braking and needing no more than ``FOE_M
 only does so if it notices the ego, which SUMO's drivers do not always do for a moveToXY
 ego (``sumo.junctions``): it is trusted only while it needs no more than
 ``FOE_PLAIN_DECEL`` to stop before the area, braking or not (its braking may be for its
-own leader).
+own leader), and could still stop there with ``FOE_MAX_DECEL`` if it drove on at its speed
+until the ego reaches the area and noticed it only then. Without the second test, the ego
+set off from its stop line as its light turned green ahead of a turner whose own light
+turned to a permissive green 40 m before the area at 7.3 m/s, needing 0.66 m/s^2: that one
+drove on, and they met at the crossing 1.9 s apart, TTC 0.88 s (barcelona_grid, density
+120, seed 8, g0, SUMO's drivers not seeing a moveToXY ego when their light turns green:
+eclipse-sumo/sumo issues 6140 and 6152).
 
 Waiting places: the junction's entry (the stop line) and SUMO's internal stops on the ego's
 link (where a left turn waits for the oncoming traffic), each moved back to stand clear of
@@ -150,14 +156,17 @@ def foe_window(foe: Foe) -> tuple[float, float]:
     return t_in, foe.to_exit / foe.speed
 
 
-def will_stop(foe: Foe) -> bool:
-    """A foe that must yield will visibly stop before the area (see module doc)."""
+def will_stop(foe: Foe, ego_arrival: float) -> bool:
+    """A foe that must yield will visibly stop before the area that the ego reaches in
+    ``ego_arrival`` s (see the module doc)."""
     if not foe.must_yield or foe.to_enter <= 0.0:
         return False
     needed = foe.speed * foe.speed / (2.0 * foe.to_enter)
-    if foe.for_signal and foe.accel < FOE_BRAKING:
-        return needed <= FOE_MAX_DECEL
-    return needed <= FOE_PLAIN_DECEL
+    if foe.for_signal:
+        return needed <= (FOE_MAX_DECEL if foe.accel < FOE_BRAKING else FOE_PLAIN_DECEL)
+    left = foe.to_enter - foe.speed * ego_arrival  # m, if it notices the ego that late
+    return (needed <= FOE_PLAIN_DECEL and left > 0.0
+            and foe.speed * foe.speed <= 2.0 * FOE_MAX_DECEL * left)
 
 
 def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
@@ -166,7 +175,7 @@ def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
         return True
     t_in, t_out = ego_window(ego, area, go)
     for foe in area.foes:
-        if will_stop(foe):
+        if will_stop(foe, t_in):
             continue
         f_in, f_out = foe_window(foe)
         if not (t_out + GAP_MARGIN <= f_in or f_out + GAP_MARGIN <= t_in):
@@ -192,17 +201,15 @@ def waiting_spots(approach: Approach) -> list[float]:
 
 
 def can_stop(ego: Ego, at: float) -> bool:
-    """The ego can stop its front bumper at ``at`` (m) with its braking limit (the
-    planner's own test; a standing car up to STOP_TOLERANCE m past it counts).
-
-    Known weakness: a car still creeping (0.15 m/s) a few centimetres past the place counts
-    as committed, and goes into the areas behind it however busy (barcelona_grid, density
-    120, seeds 6 and 10, Stanley: hit at d12's left turn). Counting the tolerance here and in
-    the planner's yield stop (the history has it) also moved a planned lane change's wait,
-    which shares that stop, and LPV was then hit changing lanes (density 80, seed 5)."""
+    """The ego can stop its front bumper at ``at`` (m) with its braking limit, or up to
+    STOP_TOLERANCE m past it (the planner's own test for a junction's stop,
+    ``local_planner.plan_target`` with ``Traffic.yield_tolerance``). Without that tolerance
+    in the braking distance, a car creeping onto its waiting place at 0.15 m/s, a few
+    centimetres past it, counted as committed and set off into a busy area (barcelona_grid,
+    density 120, seeds 6 and 10, Stanley: hit at d12's left turn)."""
     room = at - ego.front
     return (room > -STOP_TOLERANCE
-            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * max(room, 1e-3))
+            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * (room + STOP_TOLERANCE))
 
 
 def from_internal_stops(approach: Approach) -> Approach:

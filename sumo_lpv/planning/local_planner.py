@@ -53,6 +53,10 @@ class Traffic(NamedTuple):
     side_gap: float = float("inf")  # m, to the leader on the lane the path changes to
     side_speed: float = 0.0  # m/s
     yield_distance: float = float("inf")  # m, front bumper to a conflict it must yield at
+    # m past that stop the car may still come to rest: a junction's waiting place counts a
+    # car up to junction.STOP_TOLERANCE past it as able to stop there (``junction.can_stop``),
+    # so must the planner; a lane change's wait does not (0)
+    yield_tolerance: float = 0.0
 
 
 class PlannerLimits(NamedTuple):
@@ -124,6 +128,7 @@ class Conditions(NamedTuple):
     light_amber: bool
     decided: bool
     yield_distance: float
+    yield_tolerance: float
 
 
 @njit(cache=True)
@@ -147,12 +152,12 @@ def plan_target(plan, c):
                 or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
             stop_at = min(stop_at, line)
-    # a junction conflict where a priority foe comes: wait before it if braking can,
-    # approaching it slowly enough (WAIT_APPROACH_TIME)
+    # a junction conflict where a priority foe comes: wait before it if braking can (up to
+    # yield_tolerance past it), approaching it slowly enough (WAIT_APPROACH_TIME)
     wait_area = np.inf
     if c.yield_distance < np.inf:
         line = c.s_ego + c.yield_distance - lim.stop_line_margin
-        if v * v <= 2.0 * lim.emergency_decel * max(line - s, 1e-3):
+        if v * v <= 2.0 * lim.emergency_decel * max(line - s + c.yield_tolerance, 1e-3):
             stop_at = min(stop_at, line)
             wait_area = line + WAIT_AREA_GAP
     # leaders (ahead, and on the lane changed to, so the change merges behind them):
@@ -187,7 +192,7 @@ def reference_car_step(car, target, s_grid, table, slip, limits, dt):
 
 
 _NO_CONDITIONS = Conditions(0.0, 0.0, np.inf, 0.0, np.inf, 0.0, np.inf, False, False, False,
-                            np.inf)
+                            np.inf, 0.0)
 
 
 class LocalPlanner:
@@ -223,7 +228,7 @@ class LocalPlanner:
             float(s_ego), float(v_ego), traffic.leader_gap, traffic.leader_speed,
             traffic.side_gap, traffic.side_speed, traffic.light_distance, state in ("r", "R"),
             state in ("y", "Y"), traffic.light_id == self._stop_for_light,
-            traffic.yield_distance))
+            traffic.yield_distance, traffic.yield_tolerance))
         self._stop_for_light = traffic.light_id if stops else ""
 
     def step(self) -> ReferencePoint:

@@ -84,6 +84,23 @@ NEXT_EDGES = 2  # edges of a lane's vehicles' routes read ahead (junction foes' 
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
 
 
+def gap_behind_follower(gap: float, own_length: float, follower_length: float) -> float:
+    """The "leader gap" [m, negative] that puts a vehicle behind its follower on the lane
+    beside: from its front bumper back to the rear bumper of that follower, whose front
+    bumper is ``gap`` m behind its rear (negative: alongside), the lengths in m. It was
+    ``gap - own_length - follower_length``: negative only within about 6 m, so a faster
+    follower 15 m back counted as a leader 10 m ahead, and the ego went on into the lane
+    in front of it (barcelona_grid, density 80, seed 5, Dne13: hit by bg283 at 15 m/s)."""
+    return -(gap + own_length + follower_length)
+
+
+def over_the_line(lateral_offset: float, side: int, width: float, lane_width: float) -> bool:
+    """A vehicle ``width`` m wide, ``lateral_offset`` m left of its lane's centre (SUMO's
+    lateral lane position), has its body over the line to the ``side`` (+1 left, -1 right)
+    of its lane, ``lane_width`` m wide."""
+    return side * lateral_offset + 0.5 * width > 0.5 * lane_width
+
+
 class Surroundings(NamedTuple):
     """What the ego's planner needs from SUMO at one step."""
 
@@ -439,7 +456,10 @@ class ApiBackend:
 
         Leaders there count with their gap; a follower there that is alongside or close
         (within FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so
-        that the ego drops behind it before it changes lane.
+        that the ego drops behind it before it changes lane; but only while its body is
+        still within its own lane (``over_the_line``): braking with its body already over
+        the line, it stood in front of that follower as soon as SUMO had it on that lane
+        (barcelona_grid, density 160, seed 2: TTC 0.68 s and 0.73 s).
         """
         v = self.api.vehicle
         own_speed = float(v.getSpeed(vehicle_id))
@@ -449,11 +469,16 @@ class ApiBackend:
         for other, dist in v.getNeighbors(vehicle_id, mode):
             candidates.append((float(dist) + self._min_gap(vehicle_id),
                                float(v.getSpeed(other))))
+        if over_the_line(float(v.getLateralLanePosition(vehicle_id)), side,
+                         float(v.getWidth(vehicle_id)),
+                         float(self.api.lane.getWidth(v.getLaneID(vehicle_id)))):
+            return min(candidates) if candidates else (float("inf"), 0.0)
         for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
             if dist < max(speed, 1.0) * FOLLOWER_WINDOW and speed >= own_speed - 1.0:
-                gap = float(dist) + v.getMinGap(other) - own_length - v.getLength(other)
-                candidates.append((gap, speed))
+                candidates.append((gap_behind_follower(
+                    float(dist) + float(v.getMinGap(other)), own_length,
+                    float(v.getLength(other))), speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
 
     def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
