@@ -469,11 +469,11 @@ class ApiBackend:
         for other, dist in v.getNeighbors(vehicle_id, mode):
             candidates.append((float(dist) + self._min_gap(vehicle_id),
                                float(v.getSpeed(other))))
-        if over_the_line(float(v.getLateralLanePosition(vehicle_id)), side,
-                         float(v.getWidth(vehicle_id)),
-                         float(self.api.lane.getWidth(v.getLaneID(vehicle_id)))):
-            return min(candidates) if candidates else (float("inf"), 0.0)
-        for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
+        in_own_lane = not over_the_line(
+            float(v.getLateralLanePosition(vehicle_id)), side, float(v.getWidth(vehicle_id)),
+            float(self.api.lane.getWidth(v.getLaneID(vehicle_id))))
+        followers = v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]) if in_own_lane else ()
+        for other, dist in followers:
             speed = float(v.getSpeed(other))
             if dist < max(speed, 1.0) * FOLLOWER_WINDOW and speed >= own_speed - 1.0:
                 candidates.append((gap_behind_follower(
