@@ -440,19 +440,24 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
+        lane_id = v.getLaneID(vehicle_id)
+        lateral_offset = float(v.getLateralLanePosition(vehicle_id))
         side_gap, side_speed = float("inf"), 0.0
         if change_side:
-            side_gap, side_speed = self._target_lane_constraint(vehicle_id, change_side)
-        edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")  # lane IDs are edge_index
+            side_gap, side_speed = self._target_lane_constraint(
+                vehicle_id, change_side, lane_id, lateral_offset)
+        edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         return Surroundings(
             edge=edge, lane_index=int(lane) if lane else -1,
-            lateral_offset=float(v.getLateralLanePosition(vehicle_id)),
+            lateral_offset=lateral_offset,
             leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed,
             side_gap=side_gap, side_speed=side_speed,
         )
 
-    def _target_lane_constraint(self, vehicle_id: str, side: int) -> tuple[float, float]:
-        """(gap, speed) of the vehicle to stay behind on the lane changed to.
+    def _target_lane_constraint(self, vehicle_id: str, side: int, lane_id: str,
+                                lateral_offset: float) -> tuple[float, float]:
+        """(gap, speed) of the vehicle to stay behind on the lane changed to (the vehicle on
+        ``lane_id``, ``lateral_offset`` m left of its centre).
 
         Leaders there count with their gap; a follower there that is alongside or close
         (within FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so
@@ -469,9 +474,8 @@ class ApiBackend:
         for other, dist in v.getNeighbors(vehicle_id, mode):
             candidates.append((float(dist) + self._min_gap(vehicle_id),
                                float(v.getSpeed(other))))
-        in_own_lane = not over_the_line(
-            float(v.getLateralLanePosition(vehicle_id)), side, float(v.getWidth(vehicle_id)),
-            float(self.api.lane.getWidth(v.getLaneID(vehicle_id))))
+        in_own_lane = not over_the_line(lateral_offset, side, float(v.getWidth(vehicle_id)),
+                                        float(self.api.lane.getWidth(lane_id)))
         followers = v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]) if in_own_lane else ()
         for other, dist in followers:
             speed = float(v.getSpeed(other))
