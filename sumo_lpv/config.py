@@ -25,6 +25,7 @@ from sumo_lpv.plant_io import Robustness
 from sumo_lpv.vehicle.disturbances import ActuatorLimits, PlantScale, SensorNoise
 
 LOG_RATES = ("outer", "inner")
+TRAFFIC_ROUTING = ("duarouter", "insertion")  # how random trips are routed (sumo.traffic)
 MAX_DENSITY = 1000.0  # vehicles / h / km of lane: a lane carries ~2000 vehicles / h
 MAX_SEED = 2**31 - 1  # SUMO's --seed is a signed 32-bit integer
 
@@ -104,6 +105,7 @@ class Scenario:
     density: float = 20.0  # vehicles / h / km of lane
     controller: str = "lpv"
     routes: tuple[Path, ...] = ()  # background traffic files instead of random trips
+    traffic_routing: str = "duarouter"  # random trips routed before the run, or "insertion"
     sumocfg: Path | None = None
     ego: EgoConfig = field(default_factory=EgoConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
@@ -208,6 +210,8 @@ def _validate(s: Scenario, source: str) -> None:
          f">= 0 and <= {MAX_DENSITY:.0f} (vehicles per hour per km of lane)", s.density)
     need(s.controller in CONTROLLERS, "controller", f"one of {', '.join(CONTROLLERS)}",
          s.controller)
+    need(s.traffic_routing in TRAFFIC_ROUTING, "traffic_routing",
+         " or ".join(TRAFFIC_ROUTING), s.traffic_routing)
     need(0 <= s.ego.depart < s.duration, "ego.depart",
          f">= 0 and before the end of the run (duration {s.duration:g} s)", s.ego.depart)
     need(s.ego.min_route_length >= 0, "ego.min_route_length", ">= 0 (m)",
@@ -401,7 +405,7 @@ def scenario_to_dict(s: Scenario) -> dict:
     data = {
         "network": str(s.network), "name": s.name, "seed": s.seed, "duration": s.duration,
         "stuck_after": s.stuck_after, "density": s.density, "controller": s.controller,
-        "routes": [str(r) for r in s.routes],
+        "routes": [str(r) for r in s.routes], "traffic_routing": s.traffic_routing,
     }
     if s.sumocfg is not None:
         data["sumocfg"] = str(s.sumocfg)

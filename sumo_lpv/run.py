@@ -274,7 +274,7 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
     routes = list(scenario.routes)
     if scenario.sumocfg is None:
         generated = random_traffic(scenario.network, out_dir / "traffic", scenario.density,
-                                   scenario.seed, scenario.duration)
+                                   scenario.seed, scenario.duration, scenario.traffic_routing)
         routes += [generated] if generated else []
     backend = backend or ApiBackend(scenario.sumo.backend, scenario.sumo.gui,
                                     body.cog_to_front(params))

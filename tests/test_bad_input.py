@@ -100,6 +100,8 @@ CASES: dict[str, tuple[Callable[[Ctx], list[str]], tuple[str, ...]]] = {
     "seed not an integer": (lambda c: ["run", c.net(), "--seed", "1.5"], ("--seed",)),
     "unknown controller": (lambda c: ["run", c.net(), "--controller", "mpc"],
                            ("'controller'", "lpv")),
+    "unknown traffic routing": (lambda c: ["run", c.scenario('traffic_routing = "sumo"\n')],
+                                ("'traffic_routing'", "duarouter or insertion")),
     "infinite depart": (lambda c: ["run", c.scenario("[ego]\ndepart = inf\n")],
                         ("'ego.depart'",)),
     "negative depart": (lambda c: ["run", c.scenario("[ego]\ndepart = -1.0\n")],

@@ -13,20 +13,25 @@ route passes. So the file is parsed once with expat, keeping only
   ``sumo.network``'s route search, checks and random routes use);
 - where each top-level element (edge, junction, connection, ...) lies in the file's bytes;
 
+- how each top-level element enters the network's routing part (``_routing_kind``);
+
 and ``RoutingGraph.neighbourhood(route)`` writes the route's junctions, the junctions next to
 them and everything between into a small ``.net.xml`` that sumolib reads in about a second
 (780 of the grid's 30 624 edges for a 54-edge route). Which elements it holds and why is in
-``_neighbourhood_ids``.
+``_neighbourhood_ids``. ``RoutingGraph.write_routing_part`` writes the network without its
+internal lanes, junction logic and shapes, for randomTrips (``sumo.traffic``).
 """
 
 from __future__ import annotations
 
 import gzip
+import re
 import tempfile
 import xml.parsers.expat
 from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
 from sumo_lpv.errors import NetworkError
 
@@ -109,11 +114,13 @@ class RoutingGraph:
     """The normal edges of a network file and what lies where in it (``read_net_file``)."""
 
     def __init__(self, path: Path, data: bytes, head: bytes, edges: dict[str, RoutingEdge],
-                 spans: dict[str, list[tuple[int, int]]], shared: list[tuple[int, int]]) -> None:
+                 spans: dict[str, list[tuple[int, int]]], shared: list[tuple[int, int]],
+                 routing: list[tuple[int, int, RoutingKind]]) -> None:
         self.path, self._data, self._head = path, data, head
         self._edges = edges
         self._spans = spans  # element key (see _key) -> byte ranges in ``data``
         self._shared = shared  # byte ranges every neighbourhood holds (location, types)
+        self._routing = routing  # the routing part's elements: byte range, how (_routing_kind)
         self._at_node: dict[str, list[RoutingEdge]] = {}
         for edge in edges.values():
             for node in {edge.from_node, edge.to_node}:
@@ -146,6 +153,57 @@ class RoutingGraph:
             cut.write_bytes(b"".join(parts) + b"\n</net>\n")
             return parse_net(cut, self.path)
 
+    def routable(self, trips: Iterable[tuple[str, str]], vclass: str) -> list[bool]:
+        """For each (first edge, last edge) of ``trips``: whether a ``vclass`` vehicle can
+        drive from the one to the other (over the connections that allow it). One
+        breadth-first search per strongly connected component that trips start in: few."""
+        import numpy as np
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import breadth_first_order, connected_components
+
+        index = {edge_id: i for i, edge_id in enumerate(self._edges)}
+        origins, targets = [], []
+        for i, edge in enumerate(self._edges.values()):
+            for successor in edge.getAllowedOutgoing(vclass):
+                origins.append(i)
+                targets.append(index[successor.getID()])
+        n = len(index)
+        graph = csr_matrix((np.ones(len(origins)), (origins, targets)), shape=(n, n))
+        _, component = connected_components(graph, directed=True, connection="strong")
+        reach: dict[int, np.ndarray] = {}
+        out = []
+        for first, last in trips:
+            a, b = index.get(first), index.get(last)
+            if a is None or b is None:
+                out.append(False)
+                continue
+            if component[a] not in reach:
+                mask = np.zeros(n, dtype=bool)
+                mask[breadth_first_order(graph, a, return_predecessors=False)] = True
+                reach[component[a]] = mask
+            out.append(bool(reach[component[a]][b]))
+        return out
+
+    def write_routing_part(self, target: Path) -> None:
+        """Write to ``target`` the network as randomTrips reads it: every element but the
+        internal edges (and the connections from them), the internal junctions and the
+        junctions' logic; connections without their ``via`` lanes, junctions without their
+        shapes and internal lanes (``_routing_kind``); a quarter of a city's bytes. A valid
+        network without internal links: randomTrips draws, and with duarouter validates, the
+        same trips on it as on the whole file (tested); duarouter's routes on it are not
+        all the same (without the internal lanes' lengths it chooses otherwise between
+        routes of about equal length)."""
+        with target.open("wb") as out:
+            out.write(self._head)
+            for start, end, kind in self._routing:
+                element = self._data[start:end]
+                if isinstance(kind, dict):
+                    element = _junction_tag(kind) + b"\n\n    "
+                elif kind == _CONNECTION:
+                    element = _VIA.sub(b"", element)
+                out.write(element)
+            out.write(b"\n</net>\n")
+
     def _neighbourhood_ids(self, route: Iterable[str]) -> list[str]:
         """Keys of the elements around ``route``, in the file's order.
 
@@ -167,6 +225,37 @@ class RoutingGraph:
         ends = {n for e in edges.values() for n in (e.from_node, e.to_node)}
         held = set(edges) | {f"j:{n}" for n in ends} | {f"i:{n}" for n in nodes}
         return [key for key in self._spans if _wanted(key, held)]
+
+
+RoutingKind = dict[str, str] | str  # _VERBATIM, _CONNECTION or a junction's attributes
+_VERBATIM, _CONNECTION = "=", "c"
+_VIA = re.compile(rb"""\svia\s*=\s*(?:"[^"]*"|'[^']*')""")
+_JUNCTION_LEFT_OUT = frozenset({"shape", "intLanes"})  # sumolib wants intLanes: written ""
+
+
+def _routing_kind(name: str, attrs: dict[str, str], walkable: set[str]) -> RoutingKind | None:
+    """How a top-level element enters the routing part: verbatim, a connection (its ``via``
+    dropped), a normal junction (its attributes, rewritten as an empty element), or not
+    (None: internal edges, connections from them, internal junctions). ``walkable``: the
+    crossings and walking areas seen so far, edges that stay (sumolib and duarouter know
+    them; SUMO writes edges before the connections that name them)."""
+    if name == "edge" and attrs.get("function") == "internal":
+        return None
+    if name == "edge" and attrs.get("function") in ("crossing", "walkingarea"):
+        walkable.add(attrs["id"])
+    if name == "connection":
+        origin = attrs["from"]
+        return None if origin[0] == ":" and origin not in walkable else _CONNECTION
+    if name == "junction":
+        if attrs.get("type") == "internal":
+            return None
+        return {k: v for k, v in attrs.items() if k not in _JUNCTION_LEFT_OUT}
+    return _VERBATIM
+
+
+def _junction_tag(attrs: dict[str, str]) -> bytes:
+    fields = "".join(f" {k}={quoteattr(v)}" for k, v in attrs.items())
+    return f'<junction{fields} intLanes=""/>'.encode()
 
 
 def _wanted(key: str, held: set[str]) -> bool:
@@ -211,6 +300,8 @@ class _Reader:
         self._key = ""  # of the top-level element being read
         self._first = -1  # byte where the first top-level element starts
         self._starts: list[tuple[str, int]] = []  # top-level elements: key, first byte
+        self._kinds: list[RoutingKind | None] = []  # and how each enters the routing part
+        self._walkable: set[str] = set()
         self._close = len(data)  # byte where </net> starts
         self._edges: dict[str, RoutingEdge] = {}
         self._edge: RoutingEdge | None = None
@@ -228,14 +319,17 @@ class _Reader:
             a.getOutgoing().setdefault(b, []).append(conn)
         spans: dict[str, list[tuple[int, int]]] = {}
         shared = []
+        routing = []
         ends = [start for _, start in self._starts[1:]] + [self._close]
-        for (key, start), end in zip(self._starts, ends, strict=True):
+        for (key, start), end, kind in zip(self._starts, ends, self._kinds, strict=True):
             if key == "shared":
                 shared.append((start, end))
             elif key:
                 spans.setdefault(key, []).append((start, end))
+            if kind is not None:
+                routing.append((start, end, kind))
         return RoutingGraph(self._path, self._data, self._data[:self._first], self._edges,
-                            spans, shared)
+                            spans, shared, routing)
 
     def _allowed(self, attrs: dict[str, str]) -> frozenset[str]:
         from sumolib.net.lane import get_allowed
@@ -252,6 +346,7 @@ class _Reader:
                 self._first = self._parser.CurrentByteIndex
             self._key = _key(name, attrs)
             self._starts.append((self._key, self._parser.CurrentByteIndex))
+            self._kinds.append(_routing_kind(name, attrs, self._walkable))
             if name == "edge" and not attrs.get("function"):
                 self._edge = RoutingEdge(attrs["id"], attrs["from"], attrs["to"])
                 self._edges[attrs["id"]] = self._edge

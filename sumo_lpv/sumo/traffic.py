@@ -5,11 +5,19 @@ from __future__ import annotations
 import subprocess
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+from xml.etree import ElementTree
 
 from sumo_lpv.errors import ConfigError, SimulationError
 from sumo_lpv.sumo import binaries
 
+if TYPE_CHECKING:
+    from sumo_lpv.sumo.net_file import RoutingGraph
+
 TRIPS, ROUTES = "traffic.trips.xml", "traffic.rou.xml"
+ROUTING_NET = "traffic.net.xml"  # the network's routing part, while randomTrips runs
+ROUTING_NET_ROUTES = "traffic.net.rou.xml"  # randomTrips' routes on it, not used
+TRIP_VCLASS = "passenger"  # of randomTrips' trips (no vehicle type given)
 MAX_VEHICLES = 250_000  # one run's random trips at most (~50 MB of routes); the default
 # run inserts ~600
 
@@ -31,34 +39,79 @@ def check_traffic_size(net: Path, density: float, end: float) -> None:
                           f"than {MAX_VEHICLES}")
 
 
-def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: float) -> Path | None:
-    """Write ``traffic.rou.xml``: ``density`` vehicles per hour per km of lane, until ``end`` s.
+def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: float,
+                   routing: str = "duarouter") -> Path | None:
+    """Write the background traffic: ``density`` vehicles per hour per km of lane, until
+    ``end`` s; its file for SUMO (None for density 0: no background traffic).
 
-    Returns None for density 0 (no background traffic). randomTrips runs inside ``out_dir``
-    and is given the output files by their bare names: the folder's path never enters its
-    arguments, duarouter's comma-separated file lists or the XML comment that records the
-    options (where ``--`` is not allowed), whatever characters it holds.
+    randomTrips draws the trips (``traffic.trips.xml``) on the network's routing part
+    (``RoutingGraph.write_routing_part``, written beside them and removed after: the same
+    trips as on the whole file, read in a fraction of the time). ``routing``:
+
+    - ``duarouter``: randomTrips validates them there (drawing more for those duarouter
+      cannot route) and duarouter routes them on the whole network, as randomTrips alone
+      would (without a junction's internal lanes it chooses otherwise between routes of
+      about equal length), dropping loops at a route's ends: ``traffic.rou.xml``;
+    - ``insertion``: the trips the routing graph finds no way for are left out (not drawn
+      again: where parts of a network cannot be reached, fewer than ``density``) and SUMO
+      routes each as it inserts it (without the loops removed, and without duarouter's
+      load of the whole network before the first step: for large networks).
+
+    The tools run inside ``out_dir`` and are given its files by their bare names: the
+    folder's path never enters their arguments, duarouter's comma-separated file lists or
+    the XML comment that records the options (where ``--`` is not allowed), whatever
+    characters it holds.
     """
+    from sumo_lpv.sumo.net_file import read_net_file
+
     if density <= 0:
         return None
     check_traffic_size(net, density, end)
     out_dir = out_dir.resolve()
     out_dir.mkdir(parents=True, exist_ok=True)
-    args = [
-        sys.executable, str(binaries.tool("randomTrips.py")),
-        "-n", str(net.resolve()), "-o", TRIPS, "-r", ROUTES,
-        "--insertion-density", f"{density}", "--seed", str(seed),
-        "-b", "0", "-e", f"{end}", "--prefix", "bg", "--validate", "--remove-loops",
-        "--min-distance", "300", "--fringe-factor", "5",
-        "--trip-attributes", 'departLane="best" departSpeed="max"',
-    ]
+    graph = read_net_file(net)
+    scratch = [out_dir / ROUTING_NET, out_dir / ROUTING_NET_ROUTES]
+    graph.write_routing_part(scratch[0])
+    validation = ["-r", ROUTING_NET_ROUTES, "--validate", "--remove-loops"] \
+        if routing == "duarouter" else ["--no-validate"]
+    try:
+        _tool(net, "randomTrips", [
+            sys.executable, str(binaries.tool("randomTrips.py")),
+            "-n", ROUTING_NET, "-o", TRIPS, *validation,
+            "--insertion-density", f"{density}", "--seed", str(seed),
+            "-b", "0", "-e", f"{end}", "--prefix", "bg",
+            "--min-distance", "300", "--fringe-factor", "5",
+            "--trip-attributes", 'departLane="best" departSpeed="max"'], out_dir)
+    finally:
+        for path in scratch:
+            path.unlink(missing_ok=True)
+    if routing == "insertion":
+        _drop_unroutable(graph, out_dir / TRIPS)
+        return out_dir / TRIPS
+    _tool(net, "duarouter", [
+        str(binaries.binary("duarouter")), "-n", str(net.resolve()), "-r", TRIPS, "-o", ROUTES,
+        "--ignore-errors", "--remove-loops", "--alternatives-output", "NUL", "--no-step-log",
+        "--no-warnings"], out_dir)
+    return out_dir / ROUTES
+
+
+def _drop_unroutable(graph: RoutingGraph, trips: Path) -> None:
+    """Rewrite ``trips`` without the trips that have no way from their first edge to their
+    last for TRIP_VCLASS (``RoutingGraph.routable``)."""
+    tree = ElementTree.parse(trips)
+    root = tree.getroot()
+    drawn = [element for element in root if element.tag == "trip"]
+    ways = graph.routable([(t.get("from", ""), t.get("to", "")) for t in drawn], TRIP_VCLASS)
+    dropped = {id(t) for t, way in zip(drawn, ways, strict=True) if not way}
+    root[:] = [element for element in root if id(element) not in dropped]
+    tree.write(trips, encoding="UTF-8", xml_declaration=True)
+
+
+def _tool(net: Path, name: str, args: list[str], cwd: Path) -> None:
+    """Run one of SUMO's tools in ``cwd``; SimulationError naming ``net`` when it fails."""
     result = subprocess.run(args, env=binaries.environment(), capture_output=True, text=True,
-                            cwd=out_dir)
-    routes = out_dir / ROUTES
-    if result.returncode != 0 or not routes.exists():
+                            cwd=cwd)
+    if result.returncode != 0:
         detail = (result.stderr or result.stdout).strip().splitlines()
-        raise SimulationError(f"{net}: randomTrips failed: "
+        raise SimulationError(f"{net}: {name} failed: "
                               f"{detail[-1] if detail else result.returncode}")
-    for leftover in out_dir.glob("traffic.rou.alt.xml"):
-        leftover.unlink()
-    return routes
