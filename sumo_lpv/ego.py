@@ -59,13 +59,14 @@ def planner_limits(p: PlannerConfig, front: float = 0.0) -> PlannerLimits:
 
 
 def reference_path(net, route: list[str], params: VehicleParams, planner: PlannerConfig,
-                   vclass: str = "passenger") -> ReferencePath:
-    """The ego's centre-line over the lanes ``vclass`` may use, smoothed, never sharper
-    than its steering allows; RouteError (naming the edges) where no smoothing within the
-    road makes a turn drivable (a turnaround on a road narrower than the turning circle)."""
+                   vclass: str = "passenger", first_lane: int | None = None) -> ReferencePath:
+    """The ego's centre-line over the lanes ``vclass`` may use (from ``first_lane`` of the
+    first edge when given), smoothed, never sharper than its steering allows; RouteError
+    (naming the edges) where no smoothing within the road makes a turn drivable (a
+    turnaround on a road narrower than the turning circle)."""
     from sumo_lpv.sumo.network import RouteError, route_centerline
 
-    centre = route_centerline(net, route, vclass)
+    centre = route_centerline(net, route, vclass, first_lane=first_lane)
     smoothing, limit = path_shaping(params, planner)
     path = ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
                          centre.signals, centre.lights, smoothing=smoothing,

@@ -175,17 +175,24 @@ class Fleet:
     def _join(self, vehicle_id: str, sim_time: float, dt: float) -> None:
         from sumo_lpv.sumo.network import RouteError
 
+        assert self.sumo is not None
         route = self.backend.route(vehicle_id)
+        # its path starts on the lane SUMO inserted it on (the lane plan changes from there
+        # where the route needs it): on the plan's own first lane, the first placement
+        # moved it sideways in front of a car there (penetration study, share 0.1, density
+        # 40, seed 3, 192.4 s: bg101 hit by bg39 on Dne1_1)
+        lane = self.sumo.lane_on(vehicle_id, route[0])
         try:
-            path = reference_path(self.net, route, self.params, self.planner_config, VCLASS)
+            path = reference_path(self.net, route, self.params, self.planner_config, VCLASS,
+                                  lane)
         except (RouteError, StopIteration, ValueError):
             self.refused.append(vehicle_id)
             return
         lanes = LanePlan(self.net, route, VCLASS, *path_shaping(self.params,
-                                                                self.planner_config))
+                                                                self.planner_config), lane)
         driver = FleetDriver(self.backend, vehicle_id, path, self._controller(), self.params,
                              self.planner_config, self.body, net=self.net, lanes=lanes)
-        driver.join(dt, self.sumo.speed(vehicle_id))  # type: ignore[union-attr]
+        driver.join(dt, self.sumo.speed(vehicle_id))
         if isinstance(driver.controller, LPVCascade):
             if self._loop is None:
                 self._loop = FleetLoop(len(driver.inner.log))

@@ -336,9 +336,9 @@ class LanePlan:
     is where the ego waits for a planned change's gap."""
 
     def __init__(self, net, route: list[str], vclass: str, smoothing: float,
-                 max_curvature: float) -> None:
-        """``smoothing`` [m] and ``max_curvature`` [1/m]: as the ego's reference path
-        (whose lanes are ``network.choose_lanes`` of the whole route)."""
+                 max_curvature: float, first_lane: int | None = None) -> None:
+        """``smoothing`` [m], ``max_curvature`` [1/m] and ``first_lane``: as the ego's
+        reference path (whose lanes are ``network.choose_lanes`` of the whole route)."""
         self.net, self.route, self.vclass = net, route, vclass
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
@@ -349,7 +349,7 @@ class LanePlan:
         self._through: dict[int, dict[int, float]] = {}
         self._next: dict[int, dict[int, tuple[str, str, float]]] = {}
         # the lanes (entry, exit) of the path's edges from route index _plan_from on
-        self._plan_from, self._plan = 0, choose_lanes(net, route, vclass)
+        self._plan_from, self._plan = 0, choose_lanes(net, route, vclass, first_lane)
         self._planned: tuple[ReferencePath | None, dict[int, tuple[float, float]],
                              list[PlannedChange]] = (None, {}, [])
 

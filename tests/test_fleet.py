@@ -70,6 +70,25 @@ def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
     assert summary["traffic_human_trips"] + summary["traffic_human_unfinished"] > 0
 
 
+def test_a_vehicle_joins_on_the_lane_sumo_inserted_it_on(networks, tmp_path):
+    """A route's own lane plan on a two-lane straight road is lane 1 (the last edge is left
+    by its rightmost-but-one lane); a car SUMO inserts on lane 0 keeps lane 0, which the
+    route allows: no sideways jump onto lane 1 at its first step."""
+    routes = tmp_path / "left_lane.rou.xml"
+    routes.write_text('<routes><vehicle id="bg0" depart="20" departLane="0" '
+                      'departSpeed="max"><route edges="AB BC"/></vehicle></routes>')
+    scenario = load_scenario(networks["straight"], {
+        "density": 0.0, "routes": [str(routes)], "duration": 45.0, "fleet": {"count": 1},
+        "ego": {"route": ["AB", "BC"]}, "output": {"plots": False}})
+    summary = execute(scenario, tmp_path / "run").summary
+    rows = pd.read_parquet(tmp_path / "run" / "fleet_trajectory.parquet")
+    assert summary["fleet_vehicles"] == 1 and summary["fleet_collisions"] == 0
+    on_edges = rows[~rows["edge"].str.startswith(":")]
+    assert len(on_edges) > 100 and (on_edges["lane"] == 0).all()
+    assert on_edges["lane_offset_m"].abs().max() < 0.05
+    assert rows["err_lat_m"].abs().max() < 0.05
+
+
 def _away_from_lane_changes(trajectory: pd.DataFrame) -> pd.DataFrame:
     """Rows on normal edges whose vehicle is on the same lane of the same edge for the
     5 s before and after (no lane change, no junction near)."""

@@ -35,6 +35,12 @@ class FleetSumo:
     def speed(self, vehicle_id: str) -> float:
         return float(self.api.vehicle.getSpeed(vehicle_id))
 
+    def lane_on(self, vehicle_id: str, edge: str) -> int | None:
+        """The index of the lane of ``edge`` SUMO has the vehicle on (None: not on it)."""
+        if self.api.vehicle.getRoadID(vehicle_id) != edge:
+            return None
+        return int(self.api.vehicle.getLaneIndex(vehicle_id))
+
     def remove(self, vehicle_id: str) -> None:
         """Take a vehicle out as arrived (its trip ends now)."""
         self.api.vehicle.remove(vehicle_id, REMOVE_ARRIVED)
