@@ -100,6 +100,22 @@ def test_a_yielding_foe_is_trusted_only_if_it_could_stop_on_noticing_the_ego_lat
                          GO_PROFILE)
 
 
+def test_a_foe_at_amber_is_trusted_only_if_it_can_stop_at_its_line():
+    """A light stops a car at its stop line, not at the area: 44 m before an area across a
+    wide junction but 2.8 m before its line at 6 m/s (6.4 m/s^2 to stop there), a car at
+    amber drives on and counts; 30 m before its line it is trusted. Past its line (to_stop
+    <= 0) its light no longer stops it."""
+    area = Area(10.0, 13.0)
+    at_line = Foe(44.0, 52.0, 6.0, 1.9, LANE_SPEED, True, True, 2.8)
+    assert not area_free(STANDING, area._replace(foes=(at_line,)), GO_PROFILE)
+    assert area_free(STANDING, area._replace(foes=(at_line._replace(to_stop=None),)),
+                     GO_PROFILE)  # judged by the area, as a light without a line
+    assert area_free(STANDING, area._replace(foes=(at_line._replace(to_stop=30.0),)),
+                     GO_PROFILE)
+    assert not area_free(STANDING, area._replace(foes=(at_line._replace(to_stop=-1.0),)),
+                         GO_PROFILE)
+
+
 def left_turn(oncoming: tuple[Foe, ...]) -> Approach:
     """A left turn: a minor road's area near the entry, then the oncoming lane, whose
     area SUMO's internal stop (at 21 m) overlaps a little."""
@@ -305,6 +321,13 @@ def test_foes_are_watched_through_the_junction_before_their_link(tmp_path):
             assert after_x - 1e-6 <= watch.offset < by_lane["EX_0"].offset
         assert by_lane["EX_0"].then == ("XC", to)
         assert by_lane["S2X_0"].then == ("XC", to)  # the side road into X
+        # where the foe link's light stops a car: at the end of XC_0, so many metres
+        # beyond the lanes before it; none on the link's own internal lanes, past its line
+        assert by_lane["XC_0"].to_line == 0.0
+        for watch in [*inside, by_lane["EX_0"]]:
+            assert watch.to_line == pytest.approx(watch.offset - by_lane["XC_0"].offset)
+        link = [by_lane[lane] for lane in by_lane if lane.startswith(":C_")]
+        assert link and all(watch.to_line is None for watch in link)
 
 
 def test_foes_onto_the_egos_edge_are_watched_there_until_their_rear_leaves(tmp_path):

@@ -10,8 +10,13 @@ An area is free when, for every foe that counts, the two windows are ``GAP_MARGI
 
 Foes that count: those with priority over the ego, and those that must yield to it but
 are not visibly going to stop. A foe that a red or amber light stops does so whether it
-sees the ego or not: it is trusted when braking and needing no more than ``FOE_MAX_DECEL``
-(or needing no more than ``FOE_PLAIN_DECEL``). A foe that yields by the road's priority
+sees the ego or not, at its stop line: it is trusted when braking and needing no more than
+``FOE_MAX_DECEL`` to stop there (or needing no more than ``FOE_PLAIN_DECEL``); past the
+line its light no longer stops it (``sumo.junctions``). Trusted to stop for its amber by
+the 44 m to the area, a car 2.8 m before its line at 6 m/s crossed it and drove on across
+the Diagonal's 56 m link into a fleet car that had set off from its internal stop as its
+own light turned green (penetration study, share 0.1, density 120, seed 2, d9, 269.6 s).
+A foe that yields by the road's priority
 only does so if it notices the ego, which SUMO's drivers do not always do for a moveToXY
 ego (``sumo.junctions``): it is trusted only while it needs no more than
 ``FOE_PLAIN_DECEL`` to stop before the area, braking or not (its braking may be for its
@@ -79,6 +84,7 @@ class Foe(NamedTuple):
     lane_speed: float  # m/s, its lane's limit
     must_yield: bool  # the ego has priority over it (road priority or its light)
     for_signal: bool = False  # ... and it is its light (red, amber) that stops it
+    to_stop: float | None = None  # m, front bumper to its stop line (None: the area's start)
 
 
 class Area(NamedTuple):
@@ -161,9 +167,13 @@ def will_stop(foe: Foe, ego_arrival: float) -> bool:
     ``ego_arrival`` s (see the module doc)."""
     if not foe.must_yield or foe.to_enter <= 0.0:
         return False
-    needed = foe.speed * foe.speed / (2.0 * foe.to_enter)
     if foe.for_signal:
+        stop = foe.to_enter if foe.to_stop is None else foe.to_stop
+        if stop <= 0.0:
+            return False
+        needed = foe.speed * foe.speed / (2.0 * stop)
         return needed <= (FOE_MAX_DECEL if foe.accel < FOE_BRAKING else FOE_PLAIN_DECEL)
+    needed = foe.speed * foe.speed / (2.0 * foe.to_enter)
     left = foe.to_enter - foe.speed * ego_arrival  # m, if it notices the ego that late
     return (needed <= FOE_PLAIN_DECEL and left > 0.0
             and foe.speed * foe.speed <= 2.0 * FOE_MAX_DECEL * left)

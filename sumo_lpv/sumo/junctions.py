@@ -41,11 +41,14 @@ SIDE_CLEARANCE = 0.3  # m: a car on such a link nearer to the ego's corridor is 
 
 class Watch(NamedTuple):
     """A lane where foes of one area come from: ``offset`` m from the lane's end to the
-    foe's side of the area, and the edges its route must take next (none: any)."""
+    foe's side of the area, the edges its route must take next (none: any), and ``to_line``
+    m from the lane's end to the foe link's stop line (None: past it, on the link's internal
+    lanes or the lane it leads to, where the link's light no longer stops a car)."""
 
     lane: str
     offset: float
     then: tuple[str, ...]
+    to_line: float | None = 0.0
 
 
 class Conflict(NamedTuple):
@@ -272,7 +275,7 @@ def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width:
         return None
     along = shapely.line_locate_point(line, points[near])
     foe_enter, foe_exit = float(along.min()), float(along.max())
-    watches = [Watch(lane, foe_enter - end, ())
+    watches = [Watch(lane, foe_enter - end, (), None)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
@@ -282,7 +285,7 @@ def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width:
         # fleet car turning right at d13 of barcelona_grid, swung wide by 1.9 m, hit the
         # rear of one that had come straight on and stood at the start of the lane beside)
         watches.append(Watch(foe.outgoing, foe_enter - foe.link.drawn_ends[-1]
-                             - foe.outgoing_length, ()))
+                             - foe.outgoing_length, (), None))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
                     tuple(watches), foe.lane_speed, foe.signal, foe_yields,
                     frozenset(watch.lane for watch in watches))
@@ -318,11 +321,11 @@ def _upstream(foe: _FoeSide, offset: float, then: tuple[str, ...]) -> list[Watch
     for feeder in foe.feeders:
         reach = at_start
         for via, length in feeder.vias:
-            found.append(Watch(via, reach, then))
+            found.append(Watch(via, reach, then, reach - offset))
             reach += length
         if not feeder.vias:
             reach += feeder.gap
-        found.append(Watch(feeder.lane, reach, then))
+        found.append(Watch(feeder.lane, reach, then, reach - offset))
     return found
 
 
@@ -398,11 +401,20 @@ class JunctionObserver:
         foe_state = self._state(conflict.signal)
         yields = foe_must_yield(conflict, ego_state, foe_state)
         signal = stopped_by_light(foe_state)
+        # past its stop line a car is not stopped by its light (by the response bits alone
+        # it may still yield: a left-turner at its internal stop); before it, its light
+        # stops it at the line, not at the area (see ``planning.junction.will_stop``)
+        past_line = foe_must_yield(conflict, ego_state, "")
         foes = []
         for watch, car in near:
             to_enter = car.to_lane_end + watch.offset
+            if watch.to_line is None:
+                must_yield, for_signal, to_stop = past_line, False, None
+            else:
+                must_yield, for_signal = yields, signal
+                to_stop = car.to_lane_end + watch.to_line
             foes.append(Foe(to_enter, to_enter + conflict.foe_length + car.length, car.speed,
-                            car.accel, conflict.lane_speed, yields, signal))
+                            car.accel, conflict.lane_speed, must_yield, for_signal, to_stop))
         return tuple(foes)
 
     def leader_in_junction(self, crossing: Crossing, front: float,
