@@ -11,9 +11,8 @@ route passes. So the file is parsed once with expat, keeping only
 - the routing graph: normal edges with their lanes' lengths and vehicle classes, and the
   connections between normal edges (``RoutingGraph``: the part of sumolib's API that
   ``sumo.network``'s route search, checks and random routes use);
-- where each top-level element (edge, junction, connection, ...) lies in the file's bytes;
-
-- how each top-level element enters the network's routing part (``_routing_kind``);
+- where each top-level element (edge, junction, connection, ...) lies in the file's bytes,
+  and how it enters the network's routing part (``_routing_kind``);
 
 and ``RoutingGraph.neighbourhood(route)`` writes the route's junctions, the junctions next to
 them and everything between into a small ``.net.xml`` that sumolib reads in about a second
