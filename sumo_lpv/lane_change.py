@@ -315,10 +315,11 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
     return path.joined(s_join, tail)
 
 
-def _room_beside(room: Callable[[], np.ndarray], index: np.ndarray,
-                 aside: np.ndarray) -> np.ndarray:
-    """(N, 2) m: ``room()`` at the points ``index``, less ``aside`` (m) on either side."""
-    return np.clip(room()[index] - aside[:, None], 0.0, None)
+def _room_beside(room: Callable[[bool], np.ndarray], index: np.ndarray,
+                 aside: np.ndarray, beside: bool = False) -> np.ndarray:
+    """(N, 2) m: ``room(beside)`` at the points ``index``, less ``aside`` (m) on either
+    side."""
+    return np.clip(room(beside)[index] - aside[:, None], 0.0, None)
 
 
 class PlannedChange(NamedTuple):

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +27,7 @@ from sumo_lpv.sumo.network import (
 from sumo_lpv.sumo.sumocfg import SumocfgError, command_line, parse_time, read_sumocfg
 from sumo_lpv.vehicle import VehicleParams
 
+BARCELONA = Path(__file__).resolve().parents[1] / "networks" / "barcelona_grid"
 STEER_CURVATURE = math.tan(VehicleParams().max_steer) / VehicleParams().wheelbase  # 1/m
 
 
@@ -100,6 +102,81 @@ def test_a_corner_on_a_two_way_road_is_rounded_on_its_own_side_of_the_road(nets)
     # at most half the lane width less the smallest margin (0.4 m) towards them
     assert shapely.distance(oncoming, shapely.points(path.x, path.y)).min() >= 3.2 - 1.2
     assert path_offsets(net, ["AB", "BC"], path.x, path.y).max() <= 2.0
+
+
+def test_the_room_a_corner_is_rounded_in_is_the_lanes_the_line_runs_on(nets):
+    """On a two-lane road the room beside the line is its own lane's: the lane beside, of
+    the same direction, is another driver's (SUMO has the car there only once its front
+    bumper is)."""
+    net = read_net(nets["acute"])
+    for first in (0, 1):
+        c = route_centerline(net, ["AB", "BC"], first_lane=first)
+        assert c.room is not None
+        room = c.room(False)
+        straight = np.flatnonzero(np.array(c.edges) == "AB")[1:100]  # AB's first 50 m
+        assert room[straight] == pytest.approx(1.6, abs=0.01)  # half its 3.2 m lane
+
+
+@pytest.mark.parametrize("route", [["C0n7", "R8e0"], ["R8e7", "C8s8", "C8s7"]])
+def test_through_a_sharp_corner_the_front_bumper_keeps_to_its_lane(route):
+    """barcelona_grid, where a street meets the Diagonal at 135 deg, from lane 0: where
+    the front bumper (SUMO's position of the car) is on an edge of the route, it is on
+    the lane the path means (penetration study, session 26: rounded within the whole
+    road, the paths swung up to 2 m into the lane beside, and cars there hit the fleet
+    car SUMO moved onto it)."""
+    import shapely
+
+    from sumo_lpv.vehicle.params import BodyGeometry
+
+    net = read_net(BARCELONA / "barcelona_grid.net.xml")
+    c = route_centerline(net, route, first_lane=0)
+    rp = ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals, c.lights,
+                       smoothing=1.5, max_curvature=0.7 * STEER_CURVATURE, room=c.room)
+    p = rp.path
+    ahead = BodyGeometry().cog_to_front(VehicleParams())
+    bumpers = shapely.points(p.x + ahead * np.cos(p.heading), p.y + ahead * np.sin(p.heading))
+    lanes = [lane for e in route for lane in net.getEdge(e).getLanes()]
+    distance = np.array([shapely.distance(shapely.LineString(lane.getShape()), bumpers)
+                         for lane in lanes])
+    nearest = distance.argmin(axis=0)
+    checked = 0
+    for j, k in enumerate(nearest):
+        edge, index = rp.label(float(p.s[j] + ahead))
+        if edge == lanes[k].getEdge().getID() and distance[k, j] < 1.6:
+            assert lanes[k].getIndex() == index, f"bumper on {lanes[k].getID()} at {p.s[j]:.1f} m"
+            checked += 1
+    assert checked > 0.8 * len(nearest)
+
+
+def test_a_corner_too_sharp_for_its_own_lane_is_rounded_over_the_lanes_beside():
+    """barcelona_grid, Dsw5 to C2n2 from lane 0 (two corners 38 m apart): within its own
+    lanes no rounding fits, and left to the smoothing the corner was cut so far that the
+    front bumper was 3.4 m off the road (SUMO had the car on no lane, and it saw no
+    leader). Rounded over the lanes beside instead, the bumper stays on the route's lanes
+    and junctions."""
+    import shapely
+
+    from sumo_lpv.sumo.network import via_lanes
+    from sumo_lpv.vehicle.params import BodyGeometry
+
+    net = read_net(BARCELONA / "barcelona_grid.net.xml")
+    route = ["Dsw5", "Dsw4", "Dsw3", "C2n2"]
+    c = route_centerline(net, route, first_lane=0)
+    p = ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals, c.lights,
+                      smoothing=1.5, max_curvature=0.7 * STEER_CURVATURE, room=c.room).path
+    lanes = [lane for e in route for lane in net.getEdge(e).getLanes()]
+    lanes += [lane for a, b in itertools.pairwise(route)
+              for conn in net.getEdge(a).getConnections(net.getEdge(b))
+              for lane in via_lanes(net, conn)]
+    road = shapely.union_all(
+        [shapely.LineString(lane.getShape()).buffer(0.5 * lane.getWidth(), cap_style="flat")
+         for lane in lanes]
+        + [shapely.Polygon(net.getEdge(e).getToNode().getShape()) for e in route[:-1]])
+    ahead = BodyGeometry().cog_to_front(VehicleParams())
+    within = p.s < p.length - ahead - 1.0  # the bumper not beyond the route's end
+    bumpers = shapely.points(p.x + ahead * np.cos(p.heading), p.y + ahead * np.sin(p.heading))
+    assert shapely.distance(road, bumpers[within]).max() < 0.3
+    assert np.abs(p.curvature).max() <= 0.7 * STEER_CURVATURE * 1.05
 
 
 def test_the_route_area_is_the_route_and_the_links_it_takes(nets):

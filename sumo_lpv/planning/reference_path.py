@@ -11,6 +11,7 @@ from __future__ import annotations
 import bisect
 import math
 from collections.abc import Callable
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -40,8 +41,9 @@ CORNER_WINDOW = 25.0  # m
 CORNER_ITERATIONS = 3
 CORNER_ACCURACY = 1.05
 # the corner's offset keeps the CoG within the road of the ego's own direction (``room``,
-# from the SUMO boundary: its edge's lanes, the turn's lanes and the junction, never the
-# oncoming lane) and within CORNER_MAX_OFFSET of the lane's centre where the road is wider
+# from the SUMO boundary: the lanes it runs on, the turn's lanes and the junction; the
+# other lanes of its direction only where the corner cannot be rounded without them;
+# never the oncoming lane) and within CORNER_MAX_OFFSET of the lane's centre where the road is wider
 # (the bumper within 2 m of the lane SUMO reports). Inside that road by ROAD_MARGIN, half
 # the car's width (all of the car on it), as far as the corner allows: each metre the
 # corner needs beyond it costs ROAD_PENALTY metres of offset, down to ROAD_MIN_MARGIN.
@@ -78,12 +80,13 @@ class ReferencePath:
                  lanes: tuple[int, ...], signals: tuple[int, ...] | None = None,
                  lights: tuple[tuple[str, int], ...] = (), smoothing: float = 2.0,
                  max_curvature: float = float("inf"), spacing: float = 0.25,
-                 room: Callable[[], np.ndarray] | None = None) -> None:
+                 room: Callable[[bool], np.ndarray] | None = None) -> None:
         """``signals`` (per point) index ``lights`` (signal ID, link index) from each stop
-        line on, -1 elsewhere. ``room`` gives (per point, left and right, m) how far the road
-        of the ego's direction reaches beside the point, the width a sharp corner is
-        rounded in (``_least_offset``); called only when a corner needs it; None: no room,
-        corners are only smoothed."""
+        line on, -1 elsewhere. ``room(beside)`` gives (per point, left and right, m) how far
+        the road of the ego's direction reaches beside the point (within the lanes the line
+        runs on; with ``beside`` also over the other lanes of its direction), the width a
+        sharp corner is rounded in (``_round_corners``); called only when a corner needs
+        it; None: no room, corners are only smoothed."""
         pts = np.asarray(points, dtype=float)
         seg_all = np.hypot(*np.diff(pts, axis=0).T)
         s_all = np.concatenate(([0.0], np.cumsum(seg_all)))  # of every point given
@@ -98,8 +101,12 @@ class ReferencePath:
         xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         cut = np.hypot(xs - x, ys - y)
         if cut.max() > CORNER_CUT and room is not None:  # round them within the road
-            width = np.asarray(room(), dtype=float)[keep]
-            road = np.column_stack([np.interp(s, s_raw, side) for side in width.T])
+
+            @cache
+            def road(beside: bool) -> np.ndarray:
+                width = np.asarray(room(beside), dtype=float)[keep]
+                return np.column_stack([np.interp(s, s_raw, side) for side in width.T])
+
             x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature,
                                   road)
             xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
@@ -189,13 +196,20 @@ def _fit(x: np.ndarray, y: np.ndarray, s: np.ndarray, smoothing: float,
 
 
 def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
-                   max_curvature: float, road: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                   max_curvature: float, road: Callable[[bool], np.ndarray]
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """The line (x, y) at arc lengths ``s`` moved sideways near the places ``cut`` (where
     smoothing alone would cut the corner by more than CORNER_CUT m), as little as it can
-    be (``_least_offset``) for a curvature within ``max_curvature`` [1/m], within the
-    ``road`` (per point, m to its edge on the left and on the right): the way a driver
-    uses the width of the road, outside before a corner and inside at its apex. Places it
-    cannot round are left as they are (the smoothing after it, or the drivability check,
+    be (``_least_offset``) for a curvature within ``max_curvature`` [1/m], within the road
+    ``road(False)`` (per point, m to its edge on the left and on the right; the lanes the
+    line runs on): the way a driver uses the width of the road, outside before a corner
+    and inside at its apex. Where that does not fit, within ``road(True)`` (with the lanes
+    of its direction beside them). Not to the smoothing alone: such a corner was cut by up
+    to 3.4 m, off the road, where SUMO had the car on no lane and it saw no leader
+    (barcelona_grid, share 1.0, density 40, seed 1: Dsw5 to C2n2 from lane 0); nor to a
+    sharper rounding within its own lanes (to the limit itself it fits there, but across
+    the inside of the kerb, the front bumper 2.8 m off the lanes). Places it cannot round
+    either way are left as they are (the smoothing after it, or the drivability check,
     deals with them)."""
     from scipy.ndimage import binary_dilation, label
 
@@ -208,9 +222,11 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
         lo, hi = idx[0], idx[-1] + 1
         if hi - lo < 8:
             continue
-        rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, road[lo:hi])
-        if rounded is not None:
-            x[lo:hi], y[lo:hi] = rounded
+        for beside in (False, True):
+            rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, road(beside)[lo:hi])
+            if rounded is not None:
+                x[lo:hi], y[lo:hi] = rounded
+                break
     return x, y
 
 

@@ -82,11 +82,12 @@ class Centerline:
     signals: tuple[int, ...]  # (N,) index into ``lights`` from a stop line on, -1 elsewhere
     lights: tuple[tuple[str, int], ...]  # (traffic-light ID, link index) per signal passed
     # (N, 2) m, when called: how far the road of the ego's direction reaches to the left and
-    # to the right of each point (``road_room``); None: not known (no room beside the line).
-    # A function because only a corner that smoothing would cut too far needs it, and most
-    # routes have none: the shapely work was a third of a fleet vehicle's joining
-    # (barcelona_grid, fleet of 30)
-    room: Callable[[], np.ndarray] | None = None
+    # to the right of each point (``road_room``: within the lanes the line runs on, or with
+    # ``beside`` true also over the other lanes of its direction); None: not known (no room
+    # beside the line). A function because only a corner that smoothing would cut too far
+    # needs it, and most routes have none: the shapely work was a third of a fleet
+    # vehicle's joining (barcelona_grid, fleet of 30)
+    room: Callable[[bool], np.ndarray] | None = None
 
 
 def allowed_lanes(edge, vclass: str) -> list[int]:
@@ -430,6 +431,7 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
     signals: list[int] = []
     lights: list[tuple[str, int]] = []
     stretches: list[int] = []  # per point: 2 k on edge k, 2 k + 1 in the junction after it
+    taken: list = []  # the connection from edge k into edge k + 1
 
     def add(pts: np.ndarray, lane, signal: int = -1) -> None:
         if points and np.hypot(*(pts[0] - points[-1][-1])) < 1e-6:
@@ -466,6 +468,7 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
         conn = conns[0] if turn else next(
             c for c in conns if c.getFromLane().getIndex() == exit_lane
             and c.getToLane().getIndex() == lanes[k + 1][0])
+        taken.append(conn)
         signal = -1
         if conn.getTLSID():
             lights.append((conn.getTLSID(), conn.getTLLinkIndex()))
@@ -484,7 +487,8 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
     line = np.vstack(points)
     return Centerline(line, np.concatenate(speeds), tuple(edge_ids), tuple(lane_ids),
                       tuple(signals), tuple(lights),
-                      cache(partial(road_room, net, edges, vclass, line, np.asarray(stretches))))
+                      cache(partial(road_room, net, edges, vclass, lanes, taken, line,
+                                    np.asarray(stretches))))
 
 
 def via_lanes(net, conn) -> list:
@@ -518,33 +522,44 @@ def _lane_area(lanes):
     return ground.buffer(ROOM_CLOSING).buffer(-ROOM_CLOSING)
 
 
-def road_room(net, edges: list[str], vclass: str, points: np.ndarray,
-              stretches: np.ndarray) -> np.ndarray:
+def road_room(net, edges: list[str], vclass: str, lanes: list[tuple[int, int]],
+              taken: list, points: np.ndarray, stretches: np.ndarray,
+              beside: bool = False) -> np.ndarray:
     """(N, 2) m: how far the road the ego may use in its own direction reaches to the left
     and to the right of each point (along the line's normal, at most ROOM_REACH m; 0 for a
-    point off that road). On edge k (``stretches`` 2 k) that road is the lanes of edge k
-    that ``vclass`` may use and the internal lanes of the route's connections into and out
-    of it; in the junction after edge k (2 k + 1) those internal lanes, the lanes of edges
-    k and k + 1 and the junction's own area (its shape: a driver swings wide into it at a
-    tight corner, and SUMO maps a car there onto one of its internal lanes, all on the
-    route's area). Not in it: the lanes of the opposite direction, where SUMO maps a car
-    that swings out before or after a corner onto the oncoming edge (off its route), and
-    every other edge."""
+    point off that road). On edge k (``stretches`` 2 k) that road is the lanes of edge k the
+    line runs on (``lanes`` k: its lane in and out) and the internal lanes of the route's
+    connections (``taken``) into and out of it; in the junction after edge k (2 k + 1) those
+    internal lanes, the lanes of edges k and k + 1 the line runs on and the junction's own
+    area (its shape: a driver swings wide into it at a tight corner, and SUMO maps a car
+    there onto one of its internal lanes, all on the route's area). Not in it: the other
+    lanes of the same direction, where a car swung out before or after a corner is a car
+    on that lane for SUMO only once its front bumper is there, unseen by the drivers behind
+    it there until then (penetration study, session 26: fleet cars swung out by up to 2 m
+    were hit by cars on the lane beside, or inserted there); with ``beside`` they are in it
+    (every lane of those edges ``vclass`` may use, and the internal lanes of every
+    connection between them), for the corners that cannot be rounded without them. Never
+    in it: the lanes of the opposite direction, where SUMO maps a car that swings out onto
+    the oncoming edge (off its route), and every other edge."""
     import shapely
 
-    n = len(edges)
-    lanes = [[lane for lane in net.getEdge(e).getLanes() if lane.allows(vclass)]
-             for e in edges]
-    turns = [[lane for c in _connections(net, edges[k], edges[k + 1], vclass)
-              for lane in via_lanes(net, c)] for k in range(n - 1)] + [[]]
+    if beside:
+        used = [[lane for lane in net.getEdge(e).getLanes() if lane.allows(vclass)]
+                for e in edges]
+        turns = [[lane for c in _connections(net, edges[k], edges[k + 1], vclass)
+                  for lane in via_lanes(net, c)] for k in range(len(edges) - 1)] + [[]]
+    else:
+        used = [[net.getEdge(e).getLane(i) for i in range(min(lanes[k]), max(lanes[k]) + 1)]
+                for k, e in enumerate(edges)]
+        turns = [via_lanes(net, conn) for conn in taken] + [[]]
     tangent = np.gradient(points, axis=0)
     normal = np.column_stack((-tangent[:, 1], tangent[:, 0]))
     normal /= np.maximum(np.hypot(normal[:, 0], normal[:, 1]), 1e-12)[:, None]
     room = np.zeros((len(points), 2))
     for stretch in np.unique(stretches):
         k, junction = divmod(int(stretch), 2)
-        near = (lanes[k] + turns[k] + lanes[k + 1] if junction
-                else lanes[k] + turns[k] + (turns[k - 1] if k else []))
+        near = (used[k] + turns[k] + used[k + 1] if junction
+                else used[k] + turns[k] + (turns[k - 1] if k else []))
         area = _lane_area(near)
         if junction:
             shape = net.getEdge(edges[k]).getToNode().getShape()
