@@ -4,7 +4,8 @@ Which vehicles: with ``fleet.share`` each background vehicle joins when SUMO ins
 with that probability, drawn from (seed, vehicle ID) so that the choice does not depend on
 the order of insertion; with ``fleet.count`` inserted vehicles join while the fleet is
 smaller than the count. A vehicle leaves when SUMO reports it arrived or removed, or when
-it stands at the end of its route (it is then removed as arrived).
+it stands at the end of its route (it is then handed back to SUMO's driver, which ends
+its trip).
 
 Every fleet vehicle is a ``FleetDriver``: its reference path from its SUMO route, its
 planner, plant and lane plan (``lane_change.LanePlan``: planned changes where the gaps
@@ -160,7 +161,7 @@ class Fleet:
         self._count_collisions(sim_time)
         for member in list(self.active):
             if member.driver.finished:
-                self.sumo.remove(member.driver.vehicle_id)
+                self.sumo.release(member.driver.vehicle_id)
                 self._leave(member.driver.vehicle_id, sim_time, "finished")
         for vehicle_id in inserted:
             if vehicle_id != self.exclude and vehicle_id not in self.members \

@@ -14,7 +14,6 @@ from sumo_lpv.config import ConfigError, load_scenario
 from sumo_lpv.fleet import chosen
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import ApiBackend
-from sumo_lpv.sumo.fleet_sumo import FleetSumo
 from sumo_lpv.sumo.traffic import random_traffic
 from sumo_lpv.sumo.tripinfo import traffic_figures
 
@@ -185,7 +184,8 @@ def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
         assert known_empty > 0.5 * 400 * len(lanes)  # most lanes are empty, and known to be
         lane = next(lane for lane in lanes if backend.lane_vehicles(lane))
         gone = backend.lane_vehicles(lane)[0].vehicle_id
-        FleetSumo(backend).remove(gone)
+        backend.api.vehicle.remove(gone)  # between steps: read anew once refreshed
+        backend.refresh()
         assert gone not in [v.vehicle_id for v in backend.lane_vehicles(lane)]
     finally:
         backend.close()

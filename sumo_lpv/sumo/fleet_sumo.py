@@ -1,5 +1,5 @@
 """What a fleet needs of SUMO beyond one ego's backend: who was inserted and who left in
-the last step, and removing a vehicle that finished its route."""
+the last step, and handing a vehicle that finished its route back to SUMO."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ from typing import Any
 
 from sumo_lpv.sumo.backend import SumoBackend
 
-REMOVE_ARRIVED = 2  # tc.REMOVE_ARRIVED: counted as an arrival (tripinfo written)
+SPEED_MODE_SUMO = 31  # SUMO's default speed mode: every check on
+LANE_CHANGE_MODE_SUMO = 1621  # SUMO's default lane-change mode
 
 
 class FleetSumo:
@@ -41,7 +42,14 @@ class FleetSumo:
             return None
         return int(self.api.vehicle.getLaneIndex(vehicle_id))
 
-    def remove(self, vehicle_id: str) -> None:
-        """Take a vehicle out as arrived (its trip ends now)."""
-        self.api.vehicle.remove(vehicle_id, REMOVE_ARRIVED)
-        self.backend.refresh()
+    def release(self, vehicle_id: str) -> None:
+        """Hand a vehicle standing at the end of its route back to SUMO's driver (its own
+        speed and lane-change modes, its own speed), which drives it to its arrival: SUMO
+        ends its trip as any other. Not removed by TraCI: removing such a vehicle as
+        arrived (``vehicle.remove``, REMOVE_ARRIVED) crashed SUMO (SIGSEGV) in the next
+        step, reproducibly, with libsumo and with TraCI (penetration study, session 26:
+        share 0.1, density 120, seed 3, at 885-890 s)."""
+        v = self.api.vehicle
+        v.setSpeedMode(vehicle_id, SPEED_MODE_SUMO)
+        v.setLaneChangeMode(vehicle_id, LANE_CHANGE_MODE_SUMO)
+        v.setSpeed(vehicle_id, -1.0)
