@@ -296,8 +296,12 @@ class EgoDriver(Ego):
         self._change_side = self._side_of_lane_change(sur.edge, sur.lane_index, edge, lane)
         self.backend.place(self.vehicle_id, x, y, yaw, speed, *self.placement_hint())
         if self.lanes is not None:
+            path = self.path
             self._change_lane(sim_time + dt, sur, light, traffic.yield_distance, edge, lane,
                               front)
+            side = self._change_side if self.path is path else self._side_of_lane_change(
+                sur.edge, sur.lane_index, *self.path.label(s))
+            self.backend.indicate(self.vehicle_id, side)  # at once: for the cars placed next
         return self._record(rows or [], distance, light, sur,
                             ran_red(self.backend, light, s + self.front),
                             traffic.yield_distance, self._wait)

@@ -26,6 +26,12 @@ it: following only its leader into such a queue, the ego stood close behind it o
 one had stopped, and could not pull out any more (barcelona_grid, density 120, seed 6,
 C1s3: a queue of left-turners into a gridlocked street, the lane beside empty).
 
+No change, for speed or planned, is begun in the first START_MARGIN m of an edge (where
+SUMO inserts departing cars), unless a planned change's wait comes earlier, nor into a lane
+that a car beyond it, alongside, shows by its blinker it is changing into
+(``NeighbourLane.contested``); the ego's own blinker shows a change under way
+(``SumoBackend.indicate``), for the other cars driven so.
+
 Planned (strategic) changes are made the same way. The lane plan (``network.choose_lanes``)
 puts the change its next turn needs on an edge, and the centre-line moves across there along
 a fixed stretch (``network.planned_change_start``). Driven as it is, that move came whatever
@@ -117,6 +123,14 @@ FULL_ROOM = 20.0
 # assumes: a test holds the two together)
 HOLD_MIN = 4.0
 HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
+# m of an edge the CoG has driven before a change is begun there: SUMO inserts departing
+# cars at the start of a lane (departPos base, at up to the lane's speed), and neither its
+# insertion nor the car inserted sees a car whose body is already over the line into that
+# lane until SUMO has it there (penetration study, share 1.0, density 40, seed 2, R4e3 at
+# 335 s: a fleet car set off into lane 2 as it entered the edge, a car inserted there at
+# 15.4 m/s ran into it). Room for such a car to brake from 15 to 8 m/s behind its rear.
+# A planned change whose wait (``PlannedChange.wait_at``) comes earlier is not held back
+START_MARGIN = 20.0
 
 
 def change_length(speed: float) -> float:
@@ -166,8 +180,9 @@ def expected_speed(gap: float, speed: float, limit: float, look: float) -> float
 
 
 def gaps_allow(own: Own, lane: NeighbourLane, length: float) -> bool:
-    """The target lane's leader and follower leave room for the change, and the change
-    ends before the slow leader and the end of the edge."""
+    """The target lane's leader and follower leave room for the change, the change ends
+    before the slow leader and the end of the edge, and no car beyond the target lane,
+    alongside, shows it is changing into it (``NeighbourLane.contested``)."""
     v = own.speed
     brake = max(v * v - lane.leader_speed ** 2, 0.0) / (2.0 * FOLLOWER_DECEL)
     leader_ok = lane.leader_gap >= own.min_gap + LEADER_TIME * v + brake
@@ -175,7 +190,8 @@ def gaps_allow(own: Own, lane: NeighbourLane, length: float) -> bool:
     follower_ok = lane.follower_gap >= (own.min_gap + FOLLOWER_TIME * vf
                                         + max(vf * vf - v * v, 0.0) / (2.0 * FOLLOWER_DECEL))
     room = own.leader_gap >= own.min_gap + CLEAR_SHARE * length
-    return leader_ok and follower_ok and room and own.edge_left >= length + EDGE_MARGIN
+    return (leader_ok and follower_ok and room and own.edge_left >= length + EDGE_MARGIN
+            and not lane.contested)
 
 
 def queue_room(on_lane: list[LaneVehicle], to_end: float, following: list[LaneVehicle],
@@ -368,11 +384,15 @@ class LanePlan:
             from sumo_lpv.sumo.network import through_lanes
 
             self._through[k] = through_lanes(self.net, self.route[k:], self.vclass)
-        own = own._replace(edge_left=self._of(path)[0].get(k, (s, s))[1] - s)
+        begin, end = self._of(path)[0].get(k, (s, s))
+        own = own._replace(edge_left=end - s)
         if (edge, lane) != self._on:
             self._on, self.chooser.wants = (edge, lane), False
         planned = self.pending(path, edge, lane, s)
         self._waits = planned is not None and slow_lane(own)
+        early = s - begin < START_MARGIN
+        if early and (planned is None or planned.wait_at - begin >= START_MARGIN):
+            return None
         if planned is not None:
             beside = next((n for n in lanes if n.lane_index == planned.target), None)
             if lane == planned.target:  # SUMO has it there already: its leader is that one

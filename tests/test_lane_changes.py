@@ -34,6 +34,8 @@ from sumo_lpv.planning.progress import FOE, LANE_GAP, waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import (
+    BLINKER,
+    ApiBackend,
     LaneVehicle,
     NeighbourLane,
     gap_behind_follower,
@@ -131,6 +133,54 @@ def test_a_fast_follower_close_behind_on_the_target_lane_is_waited_for():
              for t in np.arange(0.0, 5.0, 0.1)]
     assert close == [None] * len(close) and chooser.wants  # still wants the lane
     assert chooser.choose(5.0, _own(), [_free_left(150.0, 13.0)], THROUGH, 0) == 1
+
+
+def test_a_lane_a_car_beyond_it_changes_into_is_not_changed_into():
+    chooser = LaneChooser()
+    contested = _free_left()._replace(contested=True)
+    assert [chooser.choose(t, _own(), [contested], THROUGH, 0)
+            for t in np.arange(0.0, DWELL + 2.0, 0.1)] == [None] * len(
+                np.arange(0.0, DWELL + 2.0, 0.1))
+    assert chooser.choose(DWELL + 2.0, _own(), [_free_left()], THROUGH, 0) == 1
+
+
+def test_a_blinker_beyond_the_target_lane_contests_it_and_ours_shows_a_change(nets):
+    """Three lanes: a car on lane 2 alongside a car on lane 0 that blinks to its right
+    (into lane 1) contests lane 1 for it; not when it blinks left, nor far ahead. Our
+    own cars show a change under way (``indicate``) and give the signals back."""
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
+                   "--no-warnings"])
+    try:
+        v = backend.api.vehicle
+        backend.api.route.add("r", ["AB"])
+        for vid, lane, pos in (("me", 0, 60.0), ("beside", 2, 63.0), ("ahead", 2, 120.0)):
+            v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed="0")
+            v.setLaneChangeMode(vid, 0)
+            v.setSpeed(vid, 0.0)
+        backend.step()
+
+        def contested() -> bool:
+            backend.refresh()
+            return next(n for n in backend.neighbour_lanes("me") if n.side == 1).contested
+
+        assert not contested()
+        v.setSignals("ahead", BLINKER[-1])  # far ahead: not alongside
+        assert not contested()
+        v.setSignals("beside", BLINKER[1])  # to its left: away from lane 1
+        assert not contested()
+        v.setSignals("beside", BLINKER[-1])  # to its right: into lane 1
+        assert contested()
+        assert not any(n.contested for n in backend.neighbour_lanes("beside"))
+        for _ in range(5):  # shown at every step while the change is under way
+            backend.indicate("me", 1)
+            backend.step()
+            assert v.getSignals("me") & BLINKER[1] and not v.getSignals("me") & BLINKER[-1]
+        backend.indicate("me", 0)
+        backend.step()
+        assert not v.getSignals("me") & (BLINKER[1] | BLINKER[-1])
+    finally:
+        backend.close()
 
 
 @pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])
@@ -490,3 +540,32 @@ def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_firs
     past = wait + 2.0 * HOLD_MARGIN
     assert plan.pending(path, "BC", 0, past) is None
     assert plan.wait_at(path, past, 100.0, "BC", 0) == math.inf
+
+
+def test_no_change_is_begun_in_the_first_metres_of_an_edge(tmp_path):
+    """On left_turn_lane's 250 m AB, a standing leader ahead and lane 1 free: within
+    START_MARGIN of AB's start, where SUMO inserts departing cars unseen by a body over
+    the line, the ego keeps its lane however long it waits; beyond, it changes after
+    the dwell (lane 1 needs a change back: the long one)."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import path_shaping, reference_path
+    from sumo_lpv.lane_change import START_MARGIN, LanePlan
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.left_turn_lane(tmp_path / "net"))
+    route = ["AB", "BC", "CE"]
+    params, planner = VehicleParams(), PlannerConfig()
+    path = reference_path(net, route, params, planner)
+    own = Own(8.0, 13.89, 35.0, 0.0, math.inf, 2.5)
+    free = NeighbourLane(1, 1, math.inf, 0.0, math.inf, 0.0)
+
+    def changes(s: float) -> list[bool]:
+        plan = LanePlan(net, route, "passenger", *path_shaping(params, planner))
+        return [plan.change(t, path, s, own, [free], "AB", 0) is not None
+                for t in np.arange(0.0, DETOUR_DWELL + 2.0, 0.1)]
+
+    assert not any(changes(0.5 * START_MARGIN))
+    assert any(changes(START_MARGIN + 1.0))
+

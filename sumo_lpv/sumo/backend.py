@@ -82,6 +82,15 @@ NEIGHBOUR_LEADERS_RIGHT = 3  # ... on the right (1)
 NEIGHBOUR_FOLLOWERS = {1: 0, -1: 1}  # followers (0) on the left (0) / right (1)
 NEXT_EDGES = 2  # edges of a lane's vehicles' routes read ahead (junction foes' ways)
 FOLLOWER_WINDOW = 1.5  # s: a target-lane follower closer than this blocks a lane change
+# SUMO's blinker bits (getSignals, setSignals): VEH_SIGNAL_BLINKER_RIGHT 1, _LEFT 2, by the
+# side a change goes to (+1 left)
+BLINKER = {1: 2, -1: 1}
+SUMO_SIGNALS = -1  # setSignals: SUMO sets the vehicle's signals again
+# m: a vehicle two lanes over is alongside while the fronts are less than both lengths and
+# this far apart. Two fleet cars, one on each side, moved into the middle lane in the same
+# step, side by side (penetration study, share 0.3, density 40, seed 2, R4e6 at 368 s): a
+# change is not begun into a lane such a car shows it changes into
+CONTEST_MARGIN = 5.0
 
 
 def gap_behind_follower(gap: float, own_length: float, follower_length: float) -> float:
@@ -135,6 +144,8 @@ class NeighbourLane(NamedTuple):
     leader_speed: float  # m/s
     follower_gap: float  # m, the follower's front bumper to the ego's rear (inf: none)
     follower_speed: float  # m/s
+    # a vehicle on the lane beyond it, alongside, shows a change into it (its blinker)
+    contested: bool = False
 
 
 class SumoBackend(Protocol):
@@ -210,6 +221,10 @@ class SumoBackend(Protocol):
     def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
         """The lanes left and right of the vehicle's lane on its edge (none in junctions)."""
 
+    def indicate(self, vehicle_id: str, side: int) -> None:
+        """Show a lane change under way to the left (+1) or the right (-1) by the
+        vehicle's blinker, or none (0: SUMO's own signals again); called at every step."""
+
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
 
@@ -252,6 +267,7 @@ class ApiBackend:
         self.offset = cog_to_front
         self._routes: dict[str, _OwnRoute] = {}  # of the vehicles taken control of
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
+        self._indicated: dict[str, int] = {}  # the side each vehicle's blinker shows
         self._lane_lengths: dict[str, float] = {}  # m
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
@@ -508,8 +524,35 @@ class ApiBackend:
                 float(v.getSpeed(leader[0])) if leader else 0.0,
                 float(follower[1]) + float(v.getMinGap(follower[0])) if follower
                 else float("inf"),
-                float(v.getSpeed(follower[0])) if follower else 0.0))
+                float(v.getSpeed(follower[0])) if follower else 0.0,
+                0 <= index + 2 * side < count
+                and self._contested(vehicle_id, f"{edge}_{index}", f"{edge}_{index + 2 * side}",
+                                    -side)))
         return lanes
+
+    def _contested(self, vehicle_id: str, lane_id: str, beyond_id: str, towards: int) -> bool:
+        """Whether a vehicle on the lane ``beyond_id`` alongside the vehicle (on
+        ``lane_id``; see CONTEST_MARGIN) shows a change to the side ``towards`` by its
+        blinker (SUMO's drivers' when they want to change, ours while a change is under
+        way: ``indicate``)."""
+        beyond = self.lane_vehicles(beyond_id)
+        if not beyond:
+            return False
+        me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
+        if me is None:
+            return False
+        bit = BLINKER[towards]
+        return any(abs(other.to_lane_end - me.to_lane_end) < me.length + other.length
+                   + CONTEST_MARGIN and int(self.api.vehicle.getSignals(other.vehicle_id)) & bit
+                   for other in beyond)
+
+    def indicate(self, vehicle_id: str, side: int) -> None:
+        """Set anew at every step while a change is under way: SUMO's step after the next
+        switches a blinker set by setSignals off again."""
+        if not side and not self._indicated.get(vehicle_id, 0):
+            return
+        self._indicated[vehicle_id] = side
+        self.api.vehicle.setSignals(vehicle_id, BLINKER[side] if side else SUMO_SIGNALS)
 
     def _min_gap(self, vehicle_id: str) -> float:
         """The vehicle's minimum gap [m], as its type had it when first asked."""
