@@ -36,6 +36,7 @@ from sumo_lpv.planning.speed_profile import SpeedLimits
 from sumo_lpv.plant_io import Robustness, plant_io, reset_io
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
 from sumo_lpv.sumo.conventions import STOP_STATES
+from sumo_lpv.sumo.network import LaneBeside
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
@@ -218,6 +219,8 @@ class EgoDriver(Ego):
         # standing queue ahead on its lane (``_with_room``; inf: none)
         self._room_stop = math.inf
         self._net = net
+        # the lanes beside a path (``_with_leader_beside``), worked out once per path
+        self._beside: tuple[ReferencePath | None, list[LaneBeside]] = (None, [])
         self.junction_counts = junction.DecisionCounts()
         self.junctions: JunctionsAhead | None = None
 
@@ -276,11 +279,35 @@ class EgoDriver(Ego):
         front = self.s + self.front
         if self.junctions is not None:
             sur = self.junctions.with_leader_in_junction(front, sur)
+        sur = self._with_leader_beside(front, sur)
         self.sur, self.light = sur, self._signal()
         self._wait = self._change_wait(sur)
         self.traffic = self._traffic(sur, self.light, self._wait)
         self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
                             self._with_room(self.traffic, sur, front))
+
+    def _with_leader_beside(self, front: float, sur: Surroundings) -> Surroundings:
+        """``sur`` with, as its leader, a nearer car within the horizon on a lane the front
+        bumper (at arc length ``front`` [m]) comes onto out of a junction beside the lanes
+        SUMO has the car on (``network.lanes_beside``): SUMO's leader is on those."""
+        from sumo_lpv.sumo.network import lanes_beside
+
+        if self._beside[0] is not self.path:
+            self._beside = (self.path, lanes_beside(self._net, self.path, self.front,
+                                                    self.width))
+        horizon = self.planner_config.horizon
+        for lane in self._beside[1]:
+            if lane.s_to < front or lane.s_from - front > horizon:
+                continue
+            for car in self.backend.lane_vehicles(lane.lane_id):
+                head = lane.s_origin + lane.length - car.to_lane_end  # m, on the path
+                rear = head - car.length
+                gap = max(rear, lane.s_from) - front
+                if (car.vehicle_id != self.vehicle_id and head >= lane.s_from
+                        and rear <= lane.s_to and 0.0 < gap < sur.leader_gap):
+                    sur = sur._replace(leader_id=car.vehicle_id, leader_gap=gap,
+                                       leader_speed=car.speed)
+        return sur
 
     def place(self, sim_time: float, dt: float, distance: float,
               rows: list[tuple] | None = None) -> StepRecord:

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from sumo_lpv.config import load_scenario
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.network import (
     RouteError,
@@ -177,6 +178,31 @@ def test_a_corner_too_sharp_for_its_own_lane_is_rounded_over_the_lanes_beside():
     bumpers = shapely.points(p.x + ahead * np.cos(p.heading), p.y + ahead * np.sin(p.heading))
     assert shapely.distance(road, bumpers[within]).max() < 0.3
     assert np.abs(p.curvature).max() <= 0.7 * STEER_CURVATURE * 1.05
+
+
+def test_the_lanes_beside_are_those_the_front_bumper_comes_onto_out_of_a_junction():
+    """barcelona_grid, R0w1 to Dne0 from lane 0, a corner rounded over the lane beside:
+    the bumper comes onto Dne0_1 at its start, where a car standing there is no leader of
+    SUMO's for it; straight on along its lane (R4e5 to R4e6), none."""
+    from sumo_lpv.ego import path_shaping
+    from sumo_lpv.sumo.network import BESIDE_MOUTH, lanes_beside
+    from sumo_lpv.vehicle.params import BodyGeometry
+
+    net = read_net(BARCELONA / "barcelona_grid.net.xml")
+    params, body = VehicleParams(), BodyGeometry()
+    smoothing, limit = path_shaping(params, load_scenario(BARCELONA).planner)
+
+    def beside(route):
+        c = route_centerline(net, route, first_lane=0)
+        path = ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals,
+                             c.lights, smoothing=smoothing, max_curvature=limit, room=c.room)
+        return path, lanes_beside(net, path, body.cog_to_front(params), body.width)
+
+    path, found = beside(["R0w1", "Dne0"])
+    mouth = next(lane for lane in found if lane.lane_id == "Dne0_1")
+    assert mouth.s_from - mouth.s_origin <= BESIDE_MOUTH < mouth.s_to - mouth.s_from
+    assert path.label(mouth.s_from)[0].startswith((":", "Dne0"))
+    assert beside(["R4e5", "R4e6"])[1] == []
 
 
 def test_the_route_area_is_the_route_and_the_links_it_takes(nets):

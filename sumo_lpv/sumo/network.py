@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cache, partial
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -582,3 +583,68 @@ def _reach(area, points: np.ndarray, directions: np.ndarray) -> np.ndarray:
     crossings = shapely.intersection(rays, area.boundary)
     reach = shapely.distance(shapely.points(points), crossings)
     return np.where(np.isnan(reach), ROOM_REACH, np.minimum(reach, ROOM_REACH))
+
+
+BESIDE_MOUTH = 5.0  # m of a lane from its start (``lanes_beside``)
+
+
+class LaneBeside(NamedTuple):
+    """A lane of a route edge, not the path's own there, that the car's front bumper runs
+    over (a corner rounded over the lane beside, a lane change): from ``s_from`` to ``s_to``
+    (arc lengths of the front bumper on the path, m), the lane's start beside the path at
+    arc length ``s_origin`` (a position on the lane is about that far along the path)."""
+
+    lane_id: str
+    length: float  # m, of the lane
+    s_from: float
+    s_to: float
+    s_origin: float
+
+
+def lanes_beside(net, path, front: float, width: float) -> list[LaneBeside]:
+    """The lanes beside of ``path`` (a ReferencePath; the front bumper ``front`` m ahead of
+    the CoG, the car ``width`` m wide; see LaneBeside). On an edge the path runs on where
+    the corridor (the lane's width and the car's) of a lane other than the path's own holds
+    the front bumper, on that edge or in the junction before it: every lane whose corridor
+    holds it from its first BESIDE_MOUTH m on (the bumper comes onto it out of the junction,
+    not by a lane change on the edge, whose target lane is the lane plan's to watch). SUMO
+    reports a car on such a lane only once the bumper is on it, and its leader is then not
+    a car there: the ego, rounding a 135 deg corner over the mouth of the lane beside its
+    own, ran into a fleet car standing at its start (penetration study, share 0.3, density
+    120, seed 1, :d11_3 onto Dne10_1)."""
+    import shapely
+
+    p = path.path
+    s = p.s + front
+    labels = [path.label(float(si)) for si in s]
+    edges = np.array([e for e, _ in labels])
+    indices = np.array([i for _, i in labels])
+    bumpers = shapely.points(p.x + front * np.cos(p.heading), p.y + front * np.sin(p.heading))
+    internal = np.char.startswith(edges, ":")
+    found = []
+    for edge_id in dict.fromkeys(e for e in edges if not e.startswith(":")):
+        on = np.flatnonzero(edges == edge_id)
+        first = int(on[0])
+        while first > 0 and internal[first - 1]:  # the junction before it
+            first -= 1
+        span = np.arange(first, int(on[-1]) + 1)
+        runs = []  # per lane: (lane, its line, where the bumper is along it, in its corridor)
+        beside = False
+        for lane in net.getEdge(edge_id).getLanes():
+            line = shapely.LineString(lane.getShape())
+            at = shapely.line_locate_point(line, bumpers[span])
+            near = ((shapely.distance(line, bumpers[span]) < 0.5 * (lane.getWidth() + width))
+                    & (at > 0.0) & (at < line.length))
+            own = (edges[span] == edge_id) & (indices[span] == lane.getIndex())
+            beside |= bool((near & ~own).any())
+            runs.append((lane, line, at, np.flatnonzero(near)))
+        if not beside:
+            continue  # the bumper keeps to the path's own lane: SUMO's leader is the one
+        # it runs between lanes here: every lane it runs over, its own too (where the path
+        # changes lanes, its label is the lane it changes to from the edge's start on)
+        for lane, line, at, over in runs:
+            if len(over) and at[over[0]] <= BESIDE_MOUTH:
+                found.append(LaneBeside(lane.getID(), float(line.length),
+                                        float(s[span[over[0]]]), float(s[span[over[-1]]]),
+                                        float(s[span[over[0]]] - at[over[0]])))
+    return found
