@@ -36,7 +36,7 @@ from sumo_lpv.planning.speed_profile import SpeedLimits
 from sumo_lpv.plant_io import Robustness, plant_io, reset_io
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
 from sumo_lpv.sumo.conventions import STOP_STATES
-from sumo_lpv.sumo.network import LaneBeside
+from sumo_lpv.sumo.network import LaneBeside, lanes_beside
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
 LANE_CHANGE_LOOK_AHEAD = 40.0  # m: watch the target lane this far before a lane change
@@ -290,8 +290,6 @@ class EgoDriver(Ego):
         """``sur`` with, as its leader, a nearer car within the horizon on a lane the front
         bumper (at arc length ``front`` [m]) comes onto out of a junction beside the lanes
         SUMO has the car on (``network.lanes_beside``): SUMO's leader is on those."""
-        from sumo_lpv.sumo.network import lanes_beside
-
         if self._beside[0] is not self.path:
             self._beside = (self.path, lanes_beside(self._net, self.path, self.front,
                                                     self.width))

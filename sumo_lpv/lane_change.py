@@ -332,7 +332,7 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
 
 
 def _room_beside(room: Callable[[bool], np.ndarray], index: np.ndarray,
-                 aside: np.ndarray, beside: bool = False) -> np.ndarray:
+                 aside: np.ndarray, beside: bool) -> np.ndarray:
     """(N, 2) m: ``room(beside)`` at the points ``index``, less ``aside`` (m) on either
     side."""
     return np.clip(room(beside)[index] - aside[:, None], 0.0, None)

@@ -13,7 +13,9 @@ metres of the edge), never with a lateral jump. Where a traffic light controls t
 connection into the next edge, the points from the stop line on carry that signal
 (traffic-light ID and link index), so the ego finds its stop lines and its signal states on
 its own path. Each point also carries how far the road of the ego's own direction reaches
-to its left and right (``road_room``), the width the planner may round a sharp corner in.
+to its left and right (``road_room``), the width the planner may round a sharp corner in;
+where a path so rounded runs between lanes, ``lanes_beside`` names the lanes its front
+bumper runs over (whose cars SUMO does not give as its leader).
 """
 
 from __future__ import annotations
@@ -525,7 +527,7 @@ def _lane_area(lanes):
 
 def road_room(net, edges: list[str], vclass: str, lanes: list[tuple[int, int]],
               taken: list, points: np.ndarray, stretches: np.ndarray,
-              beside: bool = False) -> np.ndarray:
+              beside: bool) -> np.ndarray:
     """(N, 2) m: how far the road the ego may use in its own direction reaches to the left
     and to the right of each point (along the line's normal, at most ROOM_REACH m; 0 for a
     point off that road). On edge k (``stretches`` 2 k) that road is the lanes of edge k the
@@ -589,10 +591,10 @@ BESIDE_MOUTH = 5.0  # m of a lane from its start (``lanes_beside``)
 
 
 class LaneBeside(NamedTuple):
-    """A lane of a route edge, not the path's own there, that the car's front bumper runs
-    over (a corner rounded over the lane beside, a lane change): from ``s_from`` to ``s_to``
-    (arc lengths of the front bumper on the path, m), the lane's start beside the path at
-    arc length ``s_origin`` (a position on the lane is about that far along the path)."""
+    """A lane of a route edge that the car's front bumper runs over where the path runs
+    between that edge's lanes (``lanes_beside``): from ``s_from`` to ``s_to`` (arc lengths of
+    the front bumper on the path, m), the lane's start beside the path at arc length
+    ``s_origin`` (a position on the lane is about that far along the path)."""
 
     lane_id: str
     length: float  # m, of the lane
