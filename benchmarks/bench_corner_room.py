@@ -7,7 +7,8 @@ into a lane beside of the same direction (lanes of the edge the path changes lan
 left out: there it crosses by design). Counted: routes with an overhang over 0.3 m. The
 networks: barcelona_grid, the Berlin scenario's network where it is beside the repository
 (``../shared``), and netgenerate's rand (two and three lanes), spider (two lanes) and grid
-(three lanes), built here.
+(three lanes), built here. Also the time the paths took to build (the first includes
+importing what rounding a corner needs).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -91,18 +93,22 @@ def main() -> None:
         for name, file in networks.items():
             net = read_net(file)
             rng = np.random.default_rng(1)
-            refused, worst = 0, []
+            refused, worst, building = 0, [], 0.0
             for _ in range(args.routes):
                 route = random_route(net, rng, 300.0, "passenger")
+                start = time.perf_counter()
                 try:
                     path = reference_path(net, route, params, planner)
                 except RouteError:
                     refused += 1
                     continue
+                finally:
+                    building += time.perf_counter() - start
                 worst.append(overhang(net, route, path, width))
             over = sum(w > OVERHANG for w in worst)
             print(f"{name}: {args.routes} routes, refused {refused}, overhang over "
-                  f"{OVERHANG} m into a lane beside: {over} (largest {max(worst):.2f} m)")
+                  f"{OVERHANG} m into a lane beside: {over} (largest {max(worst):.2f} m); "
+                  f"paths built in {building:.1f} s")
 
 
 if __name__ == "__main__":

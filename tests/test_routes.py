@@ -303,3 +303,26 @@ def test_a_step_on_an_edge_off_the_route_is_counted(nets):
     for edge in ("AB", ":B_1", ":B_0", "BC", "", "CE", "BC"):
         _book(books, StepRecord([], 0.0, False, False, edge == "", 0.0, "", edge), None, area)
     assert books.off_route_steps == 3 and books.no_lane_steps == 1
+
+
+def test_the_least_offset_rounding_keeps_its_contract_measured_on_its_result():
+    """``_least_offset`` (a quadratic program given to Clarabel directly) checked on what
+    it returns, not on the solver's word: a 90 deg corner of two 25 m legs rounded to its
+    curvature (within CORNER_ACCURACY), its ends kept, no point more than CORNER_MAX_OFFSET
+    from the line; None where the road leaves no room for it."""
+    import shapely
+
+    from sumo_lpv.planning import reference_path as rp
+
+    corner = np.vstack((np.column_stack((np.linspace(-25.0, 0.0, 101), np.zeros(101))),
+                        np.column_stack((np.zeros(100), np.linspace(0.25, 25.0, 100)))))
+    x, y = rp._even(corner[:, 0], corner[:, 1])
+    limit = 0.15  # 1/m
+    rounded = rp._least_offset(x, y, limit, np.full((len(x), 2), 3.0))
+    assert rounded is not None
+    rx, ry = rounded
+    assert rp._curvature(rx, ry).max() <= rp.CORNER_ACCURACY * limit
+    assert np.hypot(rx - x, ry - y)[[0, -1]].max() < 1e-9
+    offsets = shapely.distance(shapely.points(rx, ry), shapely.LineString(corner))
+    assert 1.0 < offsets.max() <= rp.CORNER_MAX_OFFSET + 1e-3
+    assert rp._least_offset(x, y, limit, np.full((len(x), 2), 0.3)) is None

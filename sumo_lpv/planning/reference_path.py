@@ -14,6 +14,7 @@ from collections.abc import Callable
 from functools import cache
 from typing import NamedTuple
 
+import clarabel
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
@@ -169,6 +170,11 @@ class ReferencePath:
         """(edge ID, lane index) at arc length ``s``."""
         return self._labels[min(bisect.bisect_left(self._s, s), len(self._s) - 1)]
 
+    def labels_at(self, s: np.ndarray) -> list[tuple[str, int]]:
+        """``label`` at each of the arc lengths ``s`` [m] (one array lookup)."""
+        at = np.minimum(np.searchsorted(self.path.s, s, side="left"), len(self._s) - 1)
+        return [self._labels[i] for i in at.tolist()]
+
     def project(self, x: float, y: float, s_hint: float, window: float = 30.0) -> float:
         """Arc length of the path point nearest to (x, y), searched near ``s_hint``."""
         return self.path.project(x, y, s_hint, window)
@@ -236,49 +242,113 @@ def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
     slope at both ends, minimising max |d| such that the curvature stays within
     ``max_curvature``: the bend n . p'' of the moved points against max_curvature h'^2,
     h' = h (1 - kappa0 d) the spacing the offset makes, both to first order in d (a
-    quadratic program, Clarabel); relinearised on the result until the measured curvature
-    agrees. The moved line stays on the ``road`` (per point, m to its edge on the left and
-    on the right of the line given) as the margins above say. None when infeasible (a turn
-    the road is too narrow for)."""
-    import cvxpy as cp
-
+    quadratic program, ``_offset_program``); relinearised on the result until the measured
+    curvature agrees. The moved line stays on the ``road`` (per point, m to its edge on the
+    left and on the right of the line given) as the margins above say. None when
+    infeasible (a turn the road is too narrow for)."""
     inner = np.clip(road - ROAD_MARGIN, 0.0, CORNER_MAX_OFFSET)  # m, left and right
     outer = np.clip(road - ROAD_MIN_MARGIN, 0.0, CORNER_MAX_OFFSET)
-
-    n = len(x)
     origin = np.column_stack((x, y))
     tx, ty = np.gradient(x), np.gradient(y)
     normal0 = np.column_stack((-ty, tx)) / np.hypot(tx, ty)[:, None]
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
     for _ in range(CORNER_ITERATIONS):
         nearest, moved = _offset_from(origin, normal0, np.column_stack((x, y)))
         tx, ty = np.gradient(x), np.gradient(y)
         norm = np.hypot(tx, ty)
         nx, ny = -ty / norm, tx / norm
-        h = float(np.hypot(np.diff(x), np.diff(y)).mean())
-        d = cp.Variable(n)
-        px, py = x + cp.multiply(d, nx), y + cp.multiply(d, ny)
-        bend = (cp.multiply(nx[1:-1], px[2:] - 2 * px[1:-1] + px[:-2])
-                + cp.multiply(ny[1:-1], py[2:] - 2 * py[1:-1] + py[:-2]))
-        kappa0 = (nx[1:-1] * np.diff(x, 2) + ny[1:-1] * np.diff(y, 2)) / (h * h)
-        limit = max_curvature * h * h * (1.0 - 2.0 * cp.multiply(kappa0, d[1:-1]))
-        rate = cp.diff(bend) / h**3  # curvature rate, 1/m^2: a smooth turn, not a zigzag
-        offset = d + moved  # from the line given
-        beyond = (cp.pos(offset - inner[nearest, 0]) + cp.pos(-offset - inner[nearest, 1]))
-        cost = (cp.max(cp.abs(d)) + cp.sum_squares(d) / n + ROAD_PENALTY * cp.max(beyond)
-                + CORNER_SMOOTHNESS * h * cp.sum_squares(rate))
-        problem = cp.Problem(cp.Minimize(cost),
-                             [cp.abs(bend) <= limit, offset <= outer[nearest, 0],
-                              offset >= -outer[nearest, 1], d[:2] == 0, d[-2:] == 0])
-        try:
-            problem.solve(solver=cp.CLARABEL)
-        except cp.SolverError:
+        program = _offset_program(x, y, nx, ny, max_curvature, moved, inner[nearest],
+                                  outer[nearest])
+        solution = clarabel.DefaultSolver(*program, settings).solve()
+        if str(solution.status) not in ("Solved", "AlmostSolved"):
             return None
-        if d.value is None or problem.status not in ("optimal", "optimal_inaccurate"):
-            return None
-        x, y = _even(x + d.value * nx, y + d.value * ny)
+        d = np.asarray(solution.x[:len(x)])
+        x, y = _even(x + d * nx, y + d * ny)
         if _curvature(x, y).max() <= CORNER_ACCURACY * max_curvature:
             break
     return x, y
+
+
+def _offset_program(x: np.ndarray, y: np.ndarray, nx: np.ndarray, ny: np.ndarray,
+                    max_curvature: float, moved: np.ndarray, inner: np.ndarray,
+                    outer: np.ndarray) -> tuple:
+    """Clarabel's (P, q, A, b, cones) of one linearisation of ``_least_offset`` at the
+    points (x, y) with unit normals (nx, ny); ``moved``: their offsets [m] from the line
+    first given, ``inner``/``outer`` (per point, left and right, m): how far from that
+    line the road's margins allow.
+
+    Variables z = (d, t, u, r): the offsets d [m] (n), t >= |d|, u >= the largest offset
+    beyond ``inner`` (the two sides cannot both be passed: each is >= 0), and the
+    curvature rate r [1/m^2] (n - 3) = diff(bend) / h^3, a variable of its own so that the
+    quadratic cost stays well scaled (as the same cost of d alone, Clarabel stopped short
+    of the optimum, 0.3 m away). Minimised: t + |d|^2 / n + ROAD_PENALTY u +
+    CORNER_SMOOTHNESS h |r|^2. Built here rather than by cvxpy, whose canonicalisation
+    took about 90 ms a solve (profiled), three times Clarabel's own, and whose import
+    took 1.5-3.5 s of every run with a corner to round: the 69 corners of
+    bench_corner_room's networks (20 routes each) took 12.3 s, now 3.3 s, to the same
+    optimum within 1e-5 m and the same ones infeasible."""
+    from scipy import sparse
+
+    n, m = len(x), len(x) - 3
+    h = float(np.hypot(np.diff(x), np.diff(y)).mean())
+    # the bend's coefficients of d[i - 1], d[i], d[i + 1]: n_i . n_(i-1), -2, n_i . n_(i+1)
+    diagonals = [nx[1:-1] * nx[:-2] + ny[1:-1] * ny[:-2], -2.0 * (nx[1:-1]**2 + ny[1:-1]**2),
+                 nx[1:-1] * nx[2:] + ny[1:-1] * ny[2:]]
+    bend = sparse.diags(diagonals, [0, 1, 2], shape=(n - 2, n))
+    bend0 = nx[1:-1] * np.diff(x, 2) + ny[1:-1] * np.diff(y, 2)  # m, at d = 0
+    c = max_curvature * h * h
+    # |bend| <= c (1 - 2 kappa0 d): the limit's part in d, kappa0 = bend0 / h^2
+    spacing = sparse.diags(2.0 * max_curvature * bend0, 1, shape=(n - 2, n))
+    diff = sparse.diags([-np.ones(m), np.ones(m)], [0, 1], shape=(m, n - 2))
+    rate = (diff @ bend) / h**3
+    t, u, r = n, n + 1, np.arange(n + 2, n + 2 + m)
+    blocks = []  # (coefficients of d, of t, of u, of r, right-hand side), row blocks
+
+    def rows(of_d, rhs, t_coef=0.0, u_coef=0.0, r_coef=0.0) -> None:
+        blocks.append((sparse.coo_array(of_d), t_coef, u_coef, r_coef, np.asarray(rhs)))
+
+    eye, ends = sparse.eye(n), np.array([0, 1, n - 2, n - 1])
+    rows(sparse.coo_array((np.ones(4), (np.arange(4), ends)), shape=(4, n)), np.zeros(4))
+    rows(-rate, diff @ bend0 / h**3, r_coef=1.0)  # r - rate d = rate0
+    zero_rows = 4 + m
+    rows(eye, np.zeros(n), t_coef=-1.0)
+    rows(-eye, np.zeros(n), t_coef=-1.0)
+    rows(eye, inner[:, 0] - moved, u_coef=-1.0)
+    rows(-eye, inner[:, 1] + moved, u_coef=-1.0)
+    rows(sparse.coo_array((1, n)), [0.0], u_coef=-1.0)
+    rows(bend + spacing, c - bend0)
+    rows(-bend + spacing, c + bend0)
+    rows(eye, outer[:, 0] - moved)
+    rows(-eye, outer[:, 1] + moved)
+    i, j, v, b = [], [], [], []
+    top = 0
+    for of_d, t_coef, u_coef, r_coef, rhs in blocks:
+        k = len(rhs)
+        i.append(top + of_d.row)
+        j.append(of_d.col)
+        v.append(of_d.data)
+        for column, coef in ((t, t_coef), (u, u_coef)):
+            if coef:
+                i.append(top + np.arange(k))
+                j.append(np.full(k, column))
+                v.append(np.full(k, coef))
+        if r_coef:
+            i.append(top + np.arange(k))
+            j.append(r)
+            v.append(np.full(k, r_coef))
+        b.append(rhs)
+        top += k
+    size = n + 2 + m
+    A = sparse.csc_matrix((np.concatenate(v), (np.concatenate(i), np.concatenate(j))),
+                          shape=(top, size))
+    weights = np.concatenate((np.full(n, 2.0 / n), [0.0, 0.0],
+                              np.full(m, 2.0 * CORNER_SMOOTHNESS * h)))
+    P = sparse.diags(weights).tocsc()
+    q = np.zeros(size)
+    q[t], q[u] = 1.0, ROAD_PENALTY
+    cones = [clarabel.ZeroConeT(zero_rows), clarabel.NonnegativeConeT(top - zero_rows)]
+    return P, q, A, np.concatenate(b), cones
 
 
 def _offset_from(origin: np.ndarray, normals: np.ndarray,

@@ -98,7 +98,7 @@ def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
     """The junctions of ``path`` with their conflict areas (sumolib network ``net``; what
     does not depend on the path is worked out once per junction, ``_links``)."""
     s = path.path.s
-    labels = [path.label(float(v)) for v in s]
+    labels = path.labels_at(s)
     inside = np.array([edge.startswith(":") for edge, _ in labels])
     found = []
     k = 0

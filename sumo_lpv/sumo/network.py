@@ -618,7 +618,7 @@ def lanes_beside(net, path, front: float, width: float) -> list[LaneBeside]:
 
     p = path.path
     s = p.s + front
-    labels = [path.label(float(si)) for si in s]
+    labels = path.labels_at(s)
     edges = np.array([e for e, _ in labels])
     indices = np.array([i for _, i in labels])
     bumpers = shapely.points(p.x + front * np.cos(p.heading), p.y + front * np.sin(p.heading))
