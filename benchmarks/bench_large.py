@@ -14,8 +14,9 @@ simulation per process), with Python and libsumo imported before the clock start
   callback, which then ends the run).
 
 Peak memory is the child's maximum resident set size (getrusage; the tools sumo-lpv runs
-as processes of their own, randomTrips and duarouter, one at a time, are not in it: their
-peaks, from ``/usr/bin/time -f %M``, are in the README). The kinds alternate; the best of
+as processes of their own are not in it: randomTrips, beside the run while it builds the
+ego's route and path, and duarouter after it; their peaks, from ``/usr/bin/time -f %M``,
+are in the README). The kinds alternate; the best of
 ``--repeats`` wall times and the largest peaks are reported, with their ratios (targets,
 issue 15: both <= 2).
 """

@@ -45,6 +45,7 @@ from sumo_lpv.run_folder import SSM_OUTPUT, check_folder, claim_folder
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.file_list import file_list
 from sumo_lpv.sumo.ssm import SafetyMeasures, read_safety_measures, ssm_options
+from sumo_lpv.sumo.traffic import TrafficDraw, draw_traffic
 from sumo_lpv.vehicle import BodyGeometry
 
 EGO_TYPE = "sumo_lpv_ego"
@@ -163,14 +164,21 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
     """
     out_dir = out_dir.resolve()  # SUMO reads the paths after a -c relative to the file
     check_folder(out_dir, overwrite)
-    net, route, path = _checked_inputs(scenario)
-    claim_folder(out_dir, overwrite)
+    traffic = _start_traffic(scenario)
+    try:
+        net, route, path = _checked_inputs(scenario)
+        claim_folder(out_dir, overwrite)
+    except BaseException:
+        if traffic is not None:
+            traffic.cancel()
+        raise
     books = _Books()
     wall_start = time.perf_counter()
     session: _Session | None = None
     try:
         with tempfile.TemporaryDirectory(prefix="sumo-lpv-links-") as links:
-            session = _set_up(scenario, out_dir, backend, net, route, path, Path(links))
+            session = _set_up(scenario, out_dir, backend, net, route, path, Path(links),
+                              traffic)
             _simulate(session, books, progress)
     except KeyboardInterrupt:
         books.status = "interrupted"
@@ -181,6 +189,8 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
             raise SimulationError(f"SUMO: {books.error}") from None
         raise
     finally:
+        if traffic is not None:
+            traffic.cancel()
         with interrupts_deferred():  # a second signal does not cost the summary
             summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
             summary.update(fleet_summary(session.fleet if session is not None else None,
@@ -210,13 +220,21 @@ def _simulate(session: _Session, books: _Books,
             session.backend.close()
 
 
+def _start_traffic(scenario: Scenario) -> TrafficDraw | None:
+    """The background traffic's draw, started (``traffic.TrafficDraw``; None with a
+    .sumocfg, which brings its own, or density 0); NetworkError or ConfigError (too much
+    traffic) before anything is written."""
+    if scenario.sumocfg is not None:
+        return None
+    return draw_traffic(scenario.network, scenario.density, scenario.seed, scenario.duration,
+                        scenario.traffic_routing)
+
+
 def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str], ReferencePath]:
     """The sumolib network the run works with (``_network_for``), the ego's route for its
     vehicle class and the path it can drive there (a random route only among drivable
-    ones); RouteError, NetworkError or ConfigError (too much traffic) before anything is
-    written."""
+    ones); RouteError or NetworkError before anything is written."""
     from sumo_lpv.sumo.net_file import read_net_file
-    from sumo_lpv.sumo.traffic import check_traffic_size
 
     graph = read_net_file(scenario.network)
     params = load_design().settings.vehicle
@@ -239,8 +257,6 @@ def _checked_inputs(scenario: Scenario) -> tuple[Any, list[str], ReferencePath]:
 
     route = resolve_route(scenario, graph, drivable)
     net, path = net_and_path(route)
-    if scenario.sumocfg is None:
-        check_traffic_size(scenario.network, scenario.density, scenario.duration)
     return net, route, path
 
 
@@ -253,12 +269,13 @@ def _network_for(scenario: Scenario, graph, route: list[str]) -> Any:
 
 
 def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net: Any,
-            route: list[str], path: ReferencePath, links: Path) -> _Session:
-    """Controller, traffic and ego on ``route``; config.toml written."""
+            route: list[str], path: ReferencePath, links: Path,
+            traffic: TrafficDraw | None) -> _Session:
+    """Controller, traffic (``traffic``'s draw finished) and ego on ``route``; config.toml
+    written."""
     from sumo_lpv.sumo.backend import ApiBackend
     from sumo_lpv.sumo.network import path_offsets, route_area
     from sumo_lpv.sumo.sumocfg import read_sumocfg
-    from sumo_lpv.sumo.traffic import random_traffic
     from sumo_lpv.sumo.tripinfo import tripinfo_args
 
     design = load_design()
@@ -272,10 +289,8 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
         make_controller(scenario.controller, scenario.robustness.delays_s)
     begin = read_sumocfg(scenario.sumocfg).begin if scenario.sumocfg is not None else 0.0
     routes = list(scenario.routes)
-    if scenario.sumocfg is None:
-        generated = random_traffic(scenario.network, out_dir / "traffic", scenario.density,
-                                   scenario.seed, scenario.duration, scenario.traffic_routing)
-        routes += [generated] if generated else []
+    if traffic is not None:
+        routes.append(traffic.into(out_dir / "traffic"))
     backend = backend or ApiBackend(scenario.sumo.backend, scenario.sumo.gui,
                                     body.cog_to_front(params))
     ego_id = scenario.ego.vehicle_id

@@ -147,3 +147,33 @@ def test_a_run_with_traffic_routed_on_insertion_drives_among_it(tmp_path):
     assert saved["status"] == summary["status"]
     assert (tmp_path / "run" / "traffic" / TRIPS).exists()
     assert not (tmp_path / "run" / "traffic" / ROUTES).exists()
+
+
+def test_bad_input_found_while_randomtrips_draws_stops_it_and_leaves_nothing(
+        tmp_path, monkeypatch):
+    """The traffic is drawn while the ego's route and path are built (``TrafficDraw``);
+    a route that does not fit the network ends the draw: no process, no scratch folder, no
+    run folder."""
+    import tempfile
+
+    from sumo_lpv.errors import RouteError
+
+    net = _islands(tmp_path / "net")
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    started: list[subprocess.Popen] = []
+    popen = subprocess.Popen
+
+    def recording(*args, **kwargs):
+        started.append(popen(*args, **kwargs))
+        return started[-1]
+
+    monkeypatch.setattr(subprocess, "Popen", recording)
+    scenario = load_scenario(net, {"density": 120.0, "duration": 60.0,
+                                   "ego": {"route": ["AB", "nowhere"]}})
+    with pytest.raises(RouteError, match="nowhere"):
+        execute(scenario, tmp_path / "out")
+    assert len(started) == 1 and started[0].poll() is not None  # randomTrips, ended
+    assert list(scratch.iterdir()) == []
+    assert not (tmp_path / "out").exists()

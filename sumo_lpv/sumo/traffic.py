@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 from xml.etree import ElementTree
 
 from sumo_lpv.errors import ConfigError, SimulationError
@@ -43,10 +45,31 @@ def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: flo
                    routing: str = "duarouter") -> Path | None:
     """Write the background traffic: ``density`` vehicles per hour per km of lane, until
     ``end`` s; its file for SUMO (None for density 0: no background traffic).
+    ``draw_traffic(...).into(out_dir)``: see ``TrafficDraw``."""
+    draw = draw_traffic(net, density, seed, end, routing)
+    return draw.into(out_dir) if draw is not None else None
+
+
+def draw_traffic(net: Path, density: float, seed: int, end: float,
+                 routing: str = "duarouter") -> TrafficDraw | None:
+    """randomTrips started on ``net``'s traffic (None for density 0); ConfigError at once
+    when it would exceed MAX_VEHICLES (see ``TrafficDraw``)."""
+    if density <= 0:
+        return None
+    check_traffic_size(net, density, end)
+    return TrafficDraw(net, density, seed, end, routing)
+
+
+class TrafficDraw:
+    """A run's background traffic while randomTrips draws it, in a process of its own in a
+    scratch folder: started as soon as the network is read, it runs beside the building of
+    the ego's route and path (on a large city, seconds of the time to the first step);
+    ``into`` waits for it and finishes the traffic in the run's folder, ``cancel`` stops it
+    (bad input found meanwhile: nothing is left behind).
 
     randomTrips draws the trips (``traffic.trips.xml``) on the network's routing part
-    (``RoutingGraph.write_routing_part``, written beside them and removed after: the same
-    trips as on the whole file, read in a fraction of the time). ``routing``:
+    (``RoutingGraph.write_routing_part``, in the scratch folder: the same trips as on the
+    whole file, read in a fraction of the time). ``routing``:
 
     - ``duarouter``: randomTrips validates them there (drawing more for those duarouter
       cannot route) and duarouter routes them on the whole network, as randomTrips alone
@@ -57,42 +80,67 @@ def random_traffic(net: Path, out_dir: Path, density: float, seed: int, end: flo
       routes each as it inserts it (without the loops removed, and without duarouter's
       load of the whole network before the first step: for large networks).
 
-    The tools run inside ``out_dir`` and are given its files by their bare names: the
+    The tools run inside their folders and are given its files by their bare names: the
     folder's path never enters their arguments, duarouter's comma-separated file lists or
     the XML comment that records the options (where ``--`` is not allowed), whatever
     characters it holds.
     """
-    from sumo_lpv.sumo.net_file import read_net_file
 
-    if density <= 0:
-        return None
-    check_traffic_size(net, density, end)
-    out_dir = out_dir.resolve()
-    out_dir.mkdir(parents=True, exist_ok=True)
-    graph = read_net_file(net)
-    scratch = [out_dir / ROUTING_NET, out_dir / ROUTING_NET_ROUTES]
-    graph.write_routing_part(scratch[0])
-    validation = ["-r", ROUTING_NET_ROUTES, "--validate", "--remove-loops"] \
-        if routing == "duarouter" else ["--no-validate"]
-    try:
-        _tool(net, "randomTrips", [
+    def __init__(self, net: Path, density: float, seed: int, end: float,
+                 routing: str) -> None:
+        from sumo_lpv.sumo.net_file import read_net_file
+
+        self.net, self.routing = net, routing
+        self.graph = read_net_file(net)
+        self._scratch = tempfile.TemporaryDirectory(prefix="sumo-lpv-traffic-")
+        folder = Path(self._scratch.name)
+        self.graph.write_routing_part(folder / ROUTING_NET)
+        validation = ["-r", ROUTING_NET_ROUTES, "--validate", "--remove-loops"] \
+            if routing == "duarouter" else ["--no-validate"]
+        self._said = (folder / "randomTrips.log").open("w+")
+        self._process: subprocess.Popen | None = subprocess.Popen([
             sys.executable, str(binaries.tool("randomTrips.py")),
             "-n", ROUTING_NET, "-o", TRIPS, *validation,
             "--insertion-density", f"{density}", "--seed", str(seed),
             "-b", "0", "-e", f"{end}", "--prefix", "bg",
             "--min-distance", "300", "--fringe-factor", "5",
-            "--trip-attributes", 'departLane="best" departSpeed="max"'], out_dir)
-    finally:
-        for path in scratch:
-            path.unlink(missing_ok=True)
-    if routing == "insertion":
-        _drop_unroutable(graph, out_dir / TRIPS)
-        return out_dir / TRIPS
-    _tool(net, "duarouter", [
-        str(binaries.binary("duarouter")), "-n", str(net.resolve()), "-r", TRIPS, "-o", ROUTES,
-        "--ignore-errors", "--remove-loops", "--alternatives-output", "NUL", "--no-step-log",
-        "--no-warnings"], out_dir)
-    return out_dir / ROUTES
+            "--trip-attributes", 'departLane="best" departSpeed="max"'],
+            env=binaries.environment(), stdout=self._said, stderr=subprocess.STDOUT,
+            cwd=folder)
+
+    def into(self, out_dir: Path) -> Path:
+        """Wait for randomTrips, then the traffic's file for SUMO in ``out_dir`` (created);
+        SimulationError naming the network when a tool fails."""
+        assert self._process is not None, "the draw was cancelled"
+        try:
+            code = self._process.wait()
+            self._process = None
+            if code != 0:
+                self._said.seek(0)
+                _failed(self.net, "randomTrips", self._said.read(), code)
+            out_dir = out_dir.resolve()
+            out_dir.mkdir(parents=True, exist_ok=True)
+            trips = out_dir / TRIPS
+            shutil.move(Path(self._scratch.name) / TRIPS, trips)
+        finally:
+            self.cancel()
+        if self.routing == "insertion":
+            _drop_unroutable(self.graph, trips)
+            return trips
+        _tool(self.net, "duarouter", [
+            str(binaries.binary("duarouter")), "-n", str(self.net.resolve()), "-r", TRIPS,
+            "-o", ROUTES, "--ignore-errors", "--remove-loops", "--alternatives-output", "NUL",
+            "--no-step-log", "--no-warnings"], out_dir)
+        return out_dir / ROUTES
+
+    def cancel(self) -> None:
+        """Stop randomTrips if it still runs, and remove the scratch folder."""
+        if self._process is not None:
+            self._process.kill()
+            self._process.wait()
+            self._process = None
+        self._said.close()
+        self._scratch.cleanup()
 
 
 def _drop_unroutable(graph: RoutingGraph, trips: Path) -> None:
@@ -112,6 +160,10 @@ def _tool(net: Path, name: str, args: list[str], cwd: Path) -> None:
     result = subprocess.run(args, env=binaries.environment(), capture_output=True, text=True,
                             cwd=cwd)
     if result.returncode != 0:
-        detail = (result.stderr or result.stdout).strip().splitlines()
-        raise SimulationError(f"{net}: {name} failed: "
-                              f"{detail[-1] if detail else result.returncode}")
+        _failed(net, name, result.stderr or result.stdout, result.returncode)
+
+
+def _failed(net: Path, name: str, said: str, code: int) -> NoReturn:
+    """SimulationError: the tool ``name`` failed on ``net`` (the last line it printed)."""
+    detail = said.strip().splitlines()
+    raise SimulationError(f"{net}: {name} failed: {detail[-1] if detail else code}")
