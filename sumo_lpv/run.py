@@ -189,9 +189,9 @@ def execute(scenario: Scenario, out_dir: Path, backend: SumoBackend | None = Non
             raise SimulationError(f"SUMO: {books.error}") from None
         raise
     finally:
-        if traffic is not None:
-            traffic.cancel()
         with interrupts_deferred():  # a second signal does not cost the summary
+            if traffic is not None:
+                traffic.cancel()
             summary = _summary(scenario, session, books, time.perf_counter() - wall_start)
             summary.update(fleet_summary(session.fleet if session is not None else None,
                                          out_dir, scenario.ego.vehicle_id))
@@ -221,9 +221,10 @@ def _simulate(session: _Session, books: _Books,
 
 
 def _start_traffic(scenario: Scenario) -> TrafficDraw | None:
-    """The background traffic's draw, started (``traffic.TrafficDraw``; None with a
-    .sumocfg, which brings its own, or density 0); NetworkError or ConfigError (too much
-    traffic) before anything is written."""
+    """The background traffic's draw, started (``traffic.TrafficDraw``, in a scratch
+    folder of its own; None with a .sumocfg, which brings its own, or density 0);
+    NetworkError, ConfigError (too much traffic) or SimulationError (SUMO's tools missing)
+    before the run's folder is touched."""
     if scenario.sumocfg is not None:
         return None
     return draw_traffic(scenario.network, scenario.density, scenario.seed, scenario.duration,

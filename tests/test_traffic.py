@@ -18,7 +18,7 @@ from sumo_lpv.errors import SimulationError
 from sumo_lpv.run import execute
 from sumo_lpv.sumo import binaries
 from sumo_lpv.sumo.net_file import read_net_file
-from sumo_lpv.sumo.traffic import ROUTES, ROUTING_NET, TRIPS, random_traffic
+from sumo_lpv.sumo.traffic import ROUTES, TRIPS, random_traffic
 
 BARCELONA = (Path(__file__).resolve().parents[1] / "networks" / "barcelona_grid"
              / "barcelona_grid.net.xml")
@@ -103,13 +103,19 @@ def test_the_routing_part_holds_the_normal_network_without_junction_internals(tm
     assert cut.getBBoxDiameter() == whole.getBBoxDiameter()
 
 
-def test_a_failing_tool_is_named_with_the_network_and_leaves_no_routing_part(tmp_path):
+def test_a_failing_tool_is_named_with_the_network_and_leaves_no_routing_part(tmp_path,
+                                                                           monkeypatch):
+    import tempfile
+
     net = tmp_path / "bicycles.net.xml"  # no lane for cars: randomTrips stops
     net.write_text(_islands(tmp_path / "net").read_text().replace('<lane id="',
                                                                  '<lane allow="bicycle" id="'))
+    scratch = tmp_path / "scratch"  # where randomTrips draws (``TrafficDraw``)
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
     with pytest.raises(SimulationError, match=rf"{net.name}: randomTrips failed"):
         random_traffic(net, tmp_path / "out", 30.0, 1, 60.0)
-    assert not (tmp_path / "out" / ROUTING_NET).exists()
+    assert list(scratch.iterdir()) == []
 
 
 ISLANDS = ({"AB", "BC", "BA", "CB"}, {"DE", "EF", "ED", "FE"})
@@ -177,3 +183,44 @@ def test_bad_input_found_while_randomtrips_draws_stops_it_and_leaves_nothing(
     assert len(started) == 1 and started[0].poll() is not None  # randomTrips, ended
     assert list(scratch.iterdir()) == []
     assert not (tmp_path / "out").exists()
+
+
+def _alive_in_session(session: int) -> list[int]:
+    """Processes of the session (Linux's /proc), zombies left out."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == session and fields[0] != "Z":
+            alive.append(int(stat.parent.name))
+    return alive
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads Linux's /proc")
+def test_a_cancelled_draw_stops_what_randomtrips_runs_too(tmp_path, monkeypatch):
+    """randomTrips runs duarouter to validate its trips: a cancelled draw stops both (a
+    stand-in randomTrips that starts a child and sleeps)."""
+    import time
+
+    from sumo_lpv.sumo import traffic
+
+    net = _islands(tmp_path / "net")
+    stand_in = tmp_path / "randomTrips.py"
+    stand_in.write_text("import subprocess, sys, time\n"
+                        "subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(60)'])\n"
+                        "time.sleep(60)\n")
+    monkeypatch.setattr(traffic.binaries, "tool", lambda name: stand_in)
+    draw = traffic.draw_traffic(net, 120.0, 1, 300.0)
+    assert draw is not None and draw._process is not None
+    session = draw._process.pid
+    deadline = time.monotonic() + 20.0
+    while len(_alive_in_session(session)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert len(_alive_in_session(session)) == 2
+    draw.cancel()
+    deadline = time.monotonic() + 5.0
+    while _alive_in_session(session) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert _alive_in_session(session) == []

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -19,6 +22,7 @@ if TYPE_CHECKING:
 TRIPS, ROUTES = "traffic.trips.xml", "traffic.rou.xml"
 ROUTING_NET = "traffic.net.xml"  # the network's routing part, while randomTrips runs
 ROUTING_NET_ROUTES = "traffic.net.rou.xml"  # randomTrips' routes on it, not used
+_OUT, _ERR = "randomTrips.out", "randomTrips.err"  # what it prints, in the scratch folder
 TRIP_VCLASS = "passenger"  # of randomTrips' trips (no vehicle type given)
 MAX_VEHICLES = 250_000  # one run's random trips at most (~50 MB of routes); the default
 # run inserts ~600
@@ -65,7 +69,8 @@ class TrafficDraw:
     scratch folder: started as soon as the network is read, it runs beside the building of
     the ego's route and path (on a large city, seconds of the time to the first step);
     ``into`` waits for it and finishes the traffic in the run's folder, ``cancel`` stops it
-    (bad input found meanwhile: nothing is left behind).
+    with the duarouter it runs to validate (bad input found meanwhile: no process and no
+    scratch folder are left).
 
     randomTrips draws the trips (``traffic.trips.xml``) on the network's routing part
     (``RoutingGraph.write_routing_part``, in the scratch folder: the same trips as on the
@@ -92,36 +97,46 @@ class TrafficDraw:
 
         self.net, self.routing = net, routing
         self.graph = read_net_file(net)
-        self._scratch = tempfile.TemporaryDirectory(prefix="sumo-lpv-traffic-")
+        self._process: subprocess.Popen | None = None
+        self._scratch = tempfile.TemporaryDirectory(prefix="sumo-lpv-traffic-",
+                                                    ignore_cleanup_errors=True)
         folder = Path(self._scratch.name)
-        self.graph.write_routing_part(folder / ROUTING_NET)
-        validation = ["-r", ROUTING_NET_ROUTES, "--validate", "--remove-loops"] \
-            if routing == "duarouter" else ["--no-validate"]
-        self._said = (folder / "randomTrips.log").open("w+")
-        self._process: subprocess.Popen | None = subprocess.Popen([
-            sys.executable, str(binaries.tool("randomTrips.py")),
-            "-n", ROUTING_NET, "-o", TRIPS, *validation,
-            "--insertion-density", f"{density}", "--seed", str(seed),
-            "-b", "0", "-e", f"{end}", "--prefix", "bg",
-            "--min-distance", "300", "--fringe-factor", "5",
-            "--trip-attributes", 'departLane="best" departSpeed="max"'],
-            env=binaries.environment(), stdout=self._said, stderr=subprocess.STDOUT,
-            cwd=folder)
+        try:
+            self.graph.write_routing_part(folder / ROUTING_NET)
+            validation = ["-r", ROUTING_NET_ROUTES, "--validate", "--remove-loops"] \
+                if routing == "duarouter" else ["--no-validate"]
+            args = [sys.executable, str(binaries.tool("randomTrips.py")),
+                    "-n", ROUTING_NET, "-o", TRIPS, *validation,
+                    "--insertion-density", f"{density}", "--seed", str(seed),
+                    "-b", "0", "-e", f"{end}", "--prefix", "bg",
+                    "--min-distance", "300", "--fringe-factor", "5",
+                    "--trip-attributes", 'departLane="best" departSpeed="max"']
+            with (folder / _OUT).open("w") as out, (folder / _ERR).open("w") as err:
+                # a session of its own: ``cancel`` stops randomTrips with the duarouter it
+                # runs to validate the trips
+                self._process = subprocess.Popen(args, env=binaries.environment(),
+                                                 stdout=out, stderr=err, cwd=folder,
+                                                 start_new_session=os.name == "posix")
+        except BaseException:
+            self.cancel()
+            raise
 
     def into(self, out_dir: Path) -> Path:
         """Wait for randomTrips, then the traffic's file for SUMO in ``out_dir`` (created);
         SimulationError naming the network when a tool fails."""
-        assert self._process is not None, "the draw was cancelled"
+        if self._process is None:
+            raise RuntimeError("the traffic's draw was cancelled or finished")
+        folder = Path(self._scratch.name)
         try:
             code = self._process.wait()
             self._process = None
             if code != 0:
-                self._said.seek(0)
-                _failed(self.net, "randomTrips", self._said.read(), code)
+                said = (folder / _ERR).read_text() or (folder / _OUT).read_text()
+                _failed(self.net, "randomTrips", said, code)
             out_dir = out_dir.resolve()
             out_dir.mkdir(parents=True, exist_ok=True)
             trips = out_dir / TRIPS
-            shutil.move(Path(self._scratch.name) / TRIPS, trips)
+            shutil.move(folder / TRIPS, trips)
         finally:
             self.cancel()
         if self.routing == "insertion":
@@ -134,12 +149,15 @@ class TrafficDraw:
         return out_dir / ROUTES
 
     def cancel(self) -> None:
-        """Stop randomTrips if it still runs, and remove the scratch folder."""
+        """Stop randomTrips (and what it runs) if it still runs; remove the scratch folder."""
         if self._process is not None:
-            self._process.kill()
+            if os.name == "posix":
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(self._process.pid, signal.SIGKILL)
+            else:
+                self._process.kill()
             self._process.wait()
             self._process = None
-        self._said.close()
         self._scratch.cleanup()
 
 
