@@ -24,7 +24,6 @@ issue 15: both <= 2).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import resource
 import sys
 import tempfile
@@ -34,11 +33,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_run import child
+from bench_start import to_first_step
 from machine import describe
-
-
-class _FirstStepError(Exception):
-    """Not an error: ends the sumo-lpv run at its first step."""
 
 
 def _peak_mb() -> float:
@@ -59,21 +55,11 @@ def lpv_load(net: str, density: float, routing: str, out: str, queue) -> None:
     import libsumo  # noqa: F401 (imported before the clock, as in sumo_load)
 
     from sumo_lpv.config import load_scenario
-    from sumo_lpv.run import execute
 
-    start = time.perf_counter()
-    first: dict = {}
-
-    def progress(_sim_time: float, _total: float) -> None:
-        first.update(wall=time.perf_counter() - start, peak=_peak_mb())
-        raise _FirstStepError
-
-    scenario = load_scenario(Path(net), {"duration": 60.0, "density": density, "seed": 1,
-                                         "traffic_routing": routing,
-                                         "output": {"plots": False}})
-    with contextlib.suppress(_FirstStepError):
-        execute(scenario, Path(out), progress=progress)
-    queue.put(first)
+    overrides = {"duration": 60.0, "density": density, "seed": 1,
+                 "traffic_routing": routing, "output": {"plots": False}}
+    queue.put(to_first_step(lambda: load_scenario(Path(net), overrides), Path(out),
+                            lambda: {"peak": _peak_mb()}))
 
 
 def main() -> None:

@@ -3,9 +3,10 @@
 seed, route; no plots).
 
 Each repeat is a fresh child process (spawned), with Python, libsumo and sumo-lpv imported
-before the clock starts; measured: ``run.execute`` from the call until its first SUMO step
-(the progress callback, which then ends the run): reading the network, the ego's route and
-path, the background traffic (randomTrips, duarouter), the set-up and SUMO's start. To
+before the clock starts; measured: from loading the scenario through ``run.execute`` until
+its first SUMO step (the progress callback, which then ends the run): reading the network,
+the ego's route and path, the background traffic (randomTrips, duarouter), the set-up and
+SUMO's start. To
 compare with other code, run it with ``PYTHONPATH=<that tree>``, alternating.
 """
 
@@ -16,6 +17,7 @@ import contextlib
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -28,24 +30,32 @@ class _FirstStepError(Exception):
     """Not an error: ends the run at its first step."""
 
 
-def first_step(network: str, out: str, queue) -> None:
-    """Seconds from ``execute`` to the first step of ``network``'s own scenario."""
-    import libsumo  # noqa: F401 (imported before the clock)
-
-    from sumo_lpv.config import load_scenario
+def to_first_step(load: Callable, out: Path, at_first: Callable[[], dict]) -> dict:
+    """``run.execute`` of the scenario ``load()`` returns, stopped at its first SUMO step:
+    what ``at_first()`` returns then, with ``wall``, the seconds since ``load`` was
+    called (also bench_large's measurement)."""
     from sumo_lpv.run import execute
 
-    scenario = load_scenario(Path(network), {"output": {"plots": False}})
     start = time.perf_counter()
-    wall: list[float] = []
+    first: dict = {}
 
     def progress(_sim_time: float, _total: float) -> None:
-        wall.append(time.perf_counter() - start)
+        first.update(wall=time.perf_counter() - start, **at_first())
         raise _FirstStepError
 
     with contextlib.suppress(_FirstStepError):
-        execute(scenario, Path(out), progress=progress)
-    queue.put(wall[0])
+        execute(load(), out, progress=progress)
+    return first
+
+
+def first_step(network: str, out: str, queue) -> None:
+    """Seconds from loading ``network``'s own scenario to its run's first step."""
+    import libsumo  # noqa: F401 (imported before the clock)
+
+    from sumo_lpv.config import load_scenario
+
+    queue.put(to_first_step(lambda: load_scenario(Path(network), {"output": {"plots": False}}),
+                            Path(out), dict)["wall"])
 
 
 def main() -> None:
