@@ -4,7 +4,9 @@ For N random routes (``network.random_route``, seed 1) on each network, the ego'
 path as a run builds it (``ego.reference_path``): routes refused (no drivable path), and
 per route the largest overhang [m] of the car's body, centred on the path, over the line
 into a lane beside of the same direction (lanes of the edge the path changes lanes on are
-left out: there it crosses by design). Counted: routes with an overhang over 0.3 m. The
+left out: there it crosses by design), and of the body over its own lane where it may
+stand before a junction (``network.standing_overhang``). Counted: routes with an overhang over
+0.3 m. The
 networks: barcelona_grid, the Berlin scenario's network where it is beside the repository
 (``../shared``), and netgenerate's rand (two and three lanes), spider (two lanes) and grid
 (three lanes), built here. Also the time the paths took to build (the first includes
@@ -76,11 +78,12 @@ def main() -> None:
     from sumo_lpv.ego import reference_path
     from sumo_lpv.errors import RouteError
     from sumo_lpv.lpv.design import load_design
-    from sumo_lpv.sumo.network import random_route, read_net
+    from sumo_lpv.sumo.network import random_route, read_net, standing_overhang
     from sumo_lpv.vehicle import BodyGeometry
 
     planner = load_scenario(ROOT / "networks" / "barcelona_grid").planner
-    params, width = load_design().settings.vehicle, BodyGeometry().width
+    params, body = load_design().settings.vehicle, BodyGeometry()
+    width = body.width
     print(describe())
     with tempfile.TemporaryDirectory() as tmp:
         networks = {"barcelona_grid": ROOT / "networks" / "barcelona_grid" /
@@ -93,7 +96,7 @@ def main() -> None:
         for name, file in networks.items():
             net = read_net(file)
             rng = np.random.default_rng(1)
-            refused, worst, building = 0, [], 0.0
+            refused, worst, standing, building = 0, [], [], 0.0
             for _ in range(args.routes):
                 route = random_route(net, rng, 300.0, "passenger")
                 start = time.perf_counter()
@@ -105,10 +108,14 @@ def main() -> None:
                 finally:
                     building += time.perf_counter() - start
                 worst.append(overhang(net, route, path, width))
+                standing.append(standing_overhang(net, path, body.cog_to_front(params),
+                                                  body.length(params), width))
             over = sum(w > OVERHANG for w in worst)
+            stands = sum(w > OVERHANG for w in standing)
             print(f"{name}: {args.routes} routes, refused {refused}, overhang over "
-                  f"{OVERHANG} m into a lane beside: {over} (largest {max(worst):.2f} m); "
-                  f"paths built in {building:.1f} s")
+                  f"{OVERHANG} m into a lane beside: {over} (largest {max(worst):.2f} m), over its "
+                  f"lane where it stands at a junction: {stands} (largest "
+                  f"{max(standing):.2f} m); paths built in {building:.1f} s")
 
 
 if __name__ == "__main__":

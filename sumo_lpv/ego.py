@@ -71,7 +71,7 @@ def reference_path(net, route: list[str], params: VehicleParams, planner: Planne
     smoothing, limit = path_shaping(params, planner)
     path = ReferencePath(centre.points, centre.speed_limits, centre.edges, centre.lanes,
                          centre.signals, centre.lights, smoothing=smoothing,
-                         max_curvature=limit, room=centre.room)
+                         max_curvature=limit, room=centre.room, in_junction=centre.in_junction)
     s, curvature = path.sharpest()
     if curvature > SHARP_TOLERANCE * limit:
         before, after = _edges_around(path, s)

@@ -327,7 +327,9 @@ def changed_path(path: ReferencePath, s_join: float, length: float, target: Cent
     tail = ReferencePath(np.vstack(((1 - w) * old + w * new, pts[rest:])),
                          target.speed_limits[index], tuple(edges),
                          tuple(target.lanes[i] for i in index), signals, target.lights,
-                         smoothing=smoothing, max_curvature=max_curvature, room=room)
+                         smoothing=smoothing, max_curvature=max_curvature, room=room,
+                         in_junction=None if target.in_junction is None
+                         else target.in_junction[index])
     return path.joined(s_join, tail)
 
 

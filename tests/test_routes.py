@@ -180,6 +180,39 @@ def test_a_corner_too_sharp_for_its_own_lane_is_rounded_over_the_lanes_beside():
     assert np.abs(p.curvature).max() <= 0.7 * STEER_CURVATURE * 1.05
 
 
+def test_where_the_car_may_stand_before_a_junction_a_rounded_corner_keeps_it_in_lane():
+    """barcelona_grid, C6n4 left into the 26 m R5w6, then 135 deg right onto the Diagonal
+    (Dne10) from lane 0: rounded within the road alone, the path swung out towards lane 1
+    where the car stands for the light at d11 (penetration study, density 120, share 0.1,
+    seed 5: stopped there, the ego was rear-ended by a car on lane 0, onto which SUMO had
+    just mapped it). Held where it may stand (``in_junction``), the body's overhang over
+    lane 0 there is smaller by 0.3 m at least, the turn is still within the steering limit and the
+    path within CORNER_MAX_OFFSET of the road."""
+    from sumo_lpv.ego import path_shaping
+    from sumo_lpv.planning.reference_path import CORNER_MAX_OFFSET
+    from sumo_lpv.sumo.network import standing_overhang
+    from sumo_lpv.vehicle.params import BodyGeometry
+
+    net = read_net(BARCELONA / "barcelona_grid.net.xml")
+    params, body = VehicleParams(), BodyGeometry()
+    smoothing, limit = path_shaping(params, load_scenario(BARCELONA).planner)
+    route = ["C6n4", "R5w6", "Dne10"]
+    c = route_centerline(net, route)
+
+    def overhang(in_junction):
+        path = ReferencePath(c.points, c.speed_limits, c.edges, c.lanes, c.signals,
+                             c.lights, smoothing=smoothing, max_curvature=limit,
+                             room=c.room, in_junction=in_junction)
+        assert np.abs(path.path.curvature).max() <= limit * 1.05
+        assert path_offsets(net, route, path.path.x, path.path.y).max() <= CORNER_MAX_OFFSET
+        return standing_overhang(net, path, body.cog_to_front(params), body.length(params),
+                                 body.width)
+
+    held, free = overhang(c.in_junction), overhang(None)
+    assert free > 0.8  # m: the case is one the rounding alone gets wrong
+    assert held < free - 0.3  # m (0.45 against 0.89 when written)
+
+
 def test_the_lanes_beside_are_those_the_front_bumper_comes_onto_out_of_a_junction():
     """barcelona_grid, R0w1 to Dne0 from lane 0, a corner rounded over the lane beside:
     the bumper comes onto Dne0_1 at its start, where a car standing there is no leader of

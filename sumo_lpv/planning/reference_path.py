@@ -9,6 +9,7 @@ and curvature are taken from the smoothed line.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from collections.abc import Callable
 from functools import cache
@@ -55,10 +56,30 @@ CORNER_ACCURACY = 1.05
 # the car, stays 0.2 m inside its own lane (on the kerb side the body may overhang the
 # road's edge as much)
 CORNER_MAX_OFFSET = 2.0  # m
+# m of it left to the smoothing after the rounding where the corner fits without, which
+# moves the line a little further out (at the 135 deg test corner, held near its lane's
+# centre where it may stand: 2.05 m from the road rounded to the full 2 m, 1.97 m so)
+SMOOTHING_ALLOWANCE = 0.1
 ROAD_MARGIN = BodyGeometry().width / 2  # m
 ROAD_MIN_MARGIN = 0.2  # m
 ROAD_PENALTY = 10.0
 CORNER_SMOOTHNESS = 400.0  # m^3 per (1/m^2)^2 m: weight of the curvature rate against offset
+# where the car may stand at a junction's entry (for a light, a foe or a queue: the CoG
+# within STAND_LENGTH m before the junction, the body up to its line), a rounded corner
+# keeps the line within STAND_OFFSET m of its lane's centre (a 1.6 m car within 2.6 m) as
+# far as the corner allows: each metre beyond it costs STAND_PENALTY metres of offset (the
+# turn then swings out inside the junction and after it instead). SUMO has every car on
+# one lane, and one standing across two is seen by the cars of one only (barcelona_grid,
+# density 120, fleet share 0.1, seed 5, R5w6 at 273.6 s: stopped for the light while
+# swinging out 1.6 m towards lane 1 for the 135 deg right turn behind it, the ego was
+# rear-ended by a car on lane 0, onto which SUMO had just mapped it). Measured on
+# bench_corner_room's 240 routes: 27 with the standing body over 0.3 m beyond its lane
+# against 57 (most of those left: two-lane moves on the Diagonal's 16 m chamfers,
+# ``lane_change``'s known weakness), for 15 against 9 with the moving body over 0.3 m into
+# a lane beside (0.31-0.42 m where it came)
+STAND_LENGTH = 7.0  # m
+STAND_OFFSET = 0.5  # m
+STAND_PENALTY = 10.0  # m of offset per m beyond STAND_OFFSET
 
 
 class StopLine(NamedTuple):
@@ -81,13 +102,15 @@ class ReferencePath:
                  lanes: tuple[int, ...], signals: tuple[int, ...] | None = None,
                  lights: tuple[tuple[str, int], ...] = (), smoothing: float = 2.0,
                  max_curvature: float = float("inf"), spacing: float = 0.25,
-                 room: Callable[[bool], np.ndarray] | None = None) -> None:
+                 room: Callable[[bool], np.ndarray] | None = None,
+                 in_junction: np.ndarray | None = None) -> None:
         """``signals`` (per point) index ``lights`` (signal ID, link index) from each stop
         line on, -1 elsewhere. ``room(beside)`` gives (per point, left and right, m) how far
         the road of the ego's direction reaches beside the point (within the lanes the line
         runs on; with ``beside`` also over the other lanes of its direction), the width a
         sharp corner is rounded in (``_round_corners``); called only when a corner needs
-        it; None: no room, corners are only smoothed."""
+        it; None: no room, corners are only smoothed. ``in_junction`` (per point): it lies
+        in a junction, where the stretches before are kept in lane (STAND_LENGTH)."""
         pts = np.asarray(points, dtype=float)
         seg_all = np.hypot(*np.diff(pts, axis=0).T)
         s_all = np.concatenate(([0.0], np.cumsum(seg_all)))  # of every point given
@@ -101,15 +124,17 @@ class ReferencePath:
         y = np.interp(s, s_raw, pts[:, 1])
         xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         cut = np.hypot(xs - x, ys - y)
-        if cut.max() > CORNER_CUT and room is not None:  # round them within the road
+        stand = np.zeros(n, dtype=bool) if in_junction is None else _before_junctions(
+            s, np.interp(s, s_raw, np.asarray(in_junction, dtype=float)[keep]) > 0.5)
+        sharp = cut > CORNER_CUT
+        if sharp.any() and room is not None:  # round them within the road
 
             @cache
             def road(beside: bool) -> np.ndarray:
                 width = np.asarray(room(beside), dtype=float)[keep]
                 return np.column_stack([np.interp(s, s_raw, side) for side in width.T])
 
-            x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature,
-                                  road)
+            x, y = _round_corners(x, y, s, sharp, CORNER_SHARE * max_curvature, road, stand)
             xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)
         # a stop line is the last point before a run of points carrying a signal
@@ -201,9 +226,17 @@ def _fit(x: np.ndarray, y: np.ndarray, s: np.ndarray, smoothing: float,
     return xs, ys, arc, heading, curvature
 
 
+def _before_junctions(s: np.ndarray, in_junction: np.ndarray) -> np.ndarray:
+    """Per arc length ``s`` [m]: within STAND_LENGTH m before a junction the line enters
+    (``in_junction`` per point), not in it."""
+    entries = np.append(s[1:][in_junction[1:] & ~in_junction[:-1]], np.inf)
+    to_entry = entries[np.searchsorted(entries, s, side="left")] - s  # the next one's
+    return (to_entry <= STAND_LENGTH) & ~in_junction
+
+
 def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
-                   max_curvature: float, road: Callable[[bool], np.ndarray]
-                   ) -> tuple[np.ndarray, np.ndarray]:
+                   max_curvature: float, road: Callable[[bool], np.ndarray],
+                   stand: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The line (x, y) at arc lengths ``s`` moved sideways near the places ``cut`` (where
     smoothing alone would cut the corner by more than CORNER_CUT m), as little as it can
     be (``_least_offset``) for a curvature within ``max_curvature`` [1/m], within the road
@@ -216,7 +249,10 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
     sharper rounding within its own lanes (to the limit itself it fits there, but across
     the inside of the kerb, the front bumper 2.8 m off the lanes). Places it cannot round
     either way are left as they are (the smoothing after it, or the drivability check,
-    deals with them)."""
+    deals with them). Within each road, first within CORNER_MAX_OFFSET less
+    SMOOTHING_ALLOWANCE, then, where that does not fit, all of it. Where the car may stand
+    before a junction (``stand``, per point), the line is held near where it was
+    (STAND_OFFSET)."""
     from scipy.ndimage import binary_dilation, label
 
     x, y = x.copy(), y.copy()
@@ -228,26 +264,31 @@ def _round_corners(x: np.ndarray, y: np.ndarray, s: np.ndarray, cut: np.ndarray,
         lo, hi = idx[0], idx[-1] + 1
         if hi - lo < 8:
             continue
-        for beside in (False, True):
-            rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, road(beside)[lo:hi])
+        for beside, bound in itertools.product((False, True), (
+                CORNER_MAX_OFFSET - SMOOTHING_ALLOWANCE, CORNER_MAX_OFFSET)):
+            rounded = _least_offset(x[lo:hi], y[lo:hi], max_curvature, road(beside)[lo:hi],
+                                    stand[lo:hi], bound)
             if rounded is not None:
                 x[lo:hi], y[lo:hi] = rounded
                 break
     return x, y
 
 
-def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
-                  road: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float, road: np.ndarray,
+                  stand: np.ndarray | None = None, bound: float = CORNER_MAX_OFFSET
+                  ) -> tuple[np.ndarray, np.ndarray] | None:
     """(x, y) (evenly spaced) moved along its normals n by offsets d [m], zero with zero
     slope at both ends, minimising max |d| such that the curvature stays within
     ``max_curvature``: the bend n . p'' of the moved points against max_curvature h'^2,
     h' = h (1 - kappa0 d) the spacing the offset makes, both to first order in d (a
     quadratic program, ``_offset_program``); relinearised on the result until the measured
     curvature agrees. The moved line stays on the ``road`` (per point, m to its edge on the
-    left and on the right of the line given) as the margins above say. None when
-    infeasible (a turn the road is too narrow for)."""
-    inner = np.clip(road - ROAD_MARGIN, 0.0, CORNER_MAX_OFFSET)  # m, left and right
-    outer = np.clip(road - ROAD_MIN_MARGIN, 0.0, CORNER_MAX_OFFSET)
+    left and on the right of the line given) as the margins above say, never farther
+    than ``bound`` [m] from it, and near it where ``stand`` (per point, STAND_OFFSET).
+    None when infeasible (a turn the road is too narrow for)."""
+    inner = np.clip(road - ROAD_MARGIN, 0.0, bound)  # m, left and right
+    outer = np.clip(road - ROAD_MIN_MARGIN, 0.0, bound)
+    held = np.zeros(len(x), dtype=bool) if stand is None else stand
     origin = np.column_stack((x, y))
     tx, ty = np.gradient(x), np.gradient(y)
     normal0 = np.column_stack((-ty, tx)) / np.hypot(tx, ty)[:, None]
@@ -259,7 +300,7 @@ def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
         norm = np.hypot(tx, ty)
         nx, ny = -ty / norm, tx / norm
         program = _offset_program(x, y, nx, ny, max_curvature, moved, inner[nearest],
-                                  outer[nearest])
+                                  outer[nearest], held[nearest])
         solution = clarabel.DefaultSolver(*program, settings).solve()
         if str(solution.status) not in ("Solved", "AlmostSolved"):
             return None
@@ -272,20 +313,22 @@ def _least_offset(x: np.ndarray, y: np.ndarray, max_curvature: float,
 
 def _offset_program(x: np.ndarray, y: np.ndarray, nx: np.ndarray, ny: np.ndarray,
                     max_curvature: float, moved: np.ndarray, inner: np.ndarray,
-                    outer: np.ndarray) -> tuple:
+                    outer: np.ndarray, stand: np.ndarray) -> tuple:
     """Clarabel's (P, q, A, b, cones) of one linearisation of ``_least_offset`` at the
     points (x, y) with unit normals (nx, ny); ``moved``: their offsets [m] from the line
     first given, ``inner``/``outer`` (per point, left and right, m): how far from that
-    line the road's margins allow.
+    line the road's margins allow; ``stand`` (per point): held within STAND_OFFSET of it.
 
-    Variables z = (d, t, u, r): the offsets d [m] (n), t >= |d|, u >= the largest offset
-    beyond ``inner`` (the two sides cannot both be passed: each is >= 0), and the
+    Variables z = (d, t, u, w, r): the offsets d [m] (n), t >= |d|, u >= the largest offset
+    beyond ``inner`` (the two sides cannot both be passed: each is >= 0), w >= the largest
+    beyond STAND_OFFSET where ``stand`` (>= 0; a variable apart from u, which would
+    otherwise let the corner use the road as far as a stand could not be kept), and the
     curvature rate r [1/m^2] (n - 3) = diff(bend) / h^3, a variable of its own so that the
     quadratic cost stays well scaled (as the same cost of d alone, Clarabel stopped short
     of the optimum, 0.3 m away). Minimised: t + |d|^2 / n + ROAD_PENALTY u +
-    CORNER_SMOOTHNESS h |r|^2. Built here rather than by cvxpy, whose canonicalisation
-    took about 90 ms a solve (profiled), three times Clarabel's own, and whose import
-    took 1.5-3.5 s of every run with a corner to round: the 69 corners of
+    STAND_PENALTY w + CORNER_SMOOTHNESS h |r|^2. Built here rather than by cvxpy, whose
+    canonicalisation took about 90 ms a solve (profiled), three times Clarabel's own, and
+    whose import took 1.5-3.5 s of every run with a corner to round: the 69 corners of
     bench_corner_room's networks (20 routes each) took 12.3 s, now 3.3 s, to the same
     optimum within 1e-5 m and the same ones infeasible."""
     from scipy import sparse
@@ -302,11 +345,12 @@ def _offset_program(x: np.ndarray, y: np.ndarray, nx: np.ndarray, ny: np.ndarray
     spacing = sparse.diags(2.0 * max_curvature * bend0, 1, shape=(n - 2, n))
     diff = sparse.diags([-np.ones(m), np.ones(m)], [0, 1], shape=(m, n - 2))
     rate = (diff @ bend) / h**3
-    t, u, r = n, n + 1, np.arange(n + 2, n + 2 + m)
-    blocks = []  # (coefficients of d, of t, of u, of r, right-hand side), row blocks
+    t, u, w, r = n, n + 1, n + 2, np.arange(n + 3, n + 3 + m)
+    blocks = []  # (coefficients of d, of t, of u, of w, of r, right-hand side), row blocks
 
-    def rows(of_d, rhs, t_coef=0.0, u_coef=0.0, r_coef=0.0) -> None:
-        blocks.append((sparse.coo_array(of_d), t_coef, u_coef, r_coef, np.asarray(rhs)))
+    def rows(of_d, rhs, t_coef=0.0, u_coef=0.0, w_coef=0.0, r_coef=0.0) -> None:
+        blocks.append((sparse.coo_array(of_d), t_coef, u_coef, w_coef, r_coef,
+                       np.asarray(rhs)))
 
     eye, ends = sparse.eye(n), np.array([0, 1, n - 2, n - 1])
     rows(sparse.coo_array((np.ones(4), (np.arange(4), ends)), shape=(4, n)), np.zeros(4))
@@ -317,18 +361,22 @@ def _offset_program(x: np.ndarray, y: np.ndarray, nx: np.ndarray, ny: np.ndarray
     rows(eye, inner[:, 0] - moved, u_coef=-1.0)
     rows(-eye, inner[:, 1] + moved, u_coef=-1.0)
     rows(sparse.coo_array((1, n)), [0.0], u_coef=-1.0)
+    held = sparse.eye(n, format="csr")[np.flatnonzero(stand)]
+    rows(held, STAND_OFFSET - moved[stand], w_coef=-1.0)
+    rows(-held, STAND_OFFSET + moved[stand], w_coef=-1.0)
+    rows(sparse.coo_array((1, n)), [0.0], w_coef=-1.0)
     rows(bend + spacing, c - bend0)
     rows(-bend + spacing, c + bend0)
     rows(eye, outer[:, 0] - moved)
     rows(-eye, outer[:, 1] + moved)
     i, j, v, b = [], [], [], []
     top = 0
-    for of_d, t_coef, u_coef, r_coef, rhs in blocks:
+    for of_d, t_coef, u_coef, w_coef, r_coef, rhs in blocks:
         k = len(rhs)
         i.append(top + of_d.row)
         j.append(of_d.col)
         v.append(of_d.data)
-        for column, coef in ((t, t_coef), (u, u_coef)):
+        for column, coef in ((t, t_coef), (u, u_coef), (w, w_coef)):
             if coef:
                 i.append(top + np.arange(k))
                 j.append(np.full(k, column))
@@ -339,14 +387,14 @@ def _offset_program(x: np.ndarray, y: np.ndarray, nx: np.ndarray, ny: np.ndarray
             v.append(np.full(k, r_coef))
         b.append(rhs)
         top += k
-    size = n + 2 + m
+    size = n + 3 + m
     A = sparse.csc_matrix((np.concatenate(v), (np.concatenate(i), np.concatenate(j))),
                           shape=(top, size))
-    weights = np.concatenate((np.full(n, 2.0 / n), [0.0, 0.0],
+    weights = np.concatenate((np.full(n, 2.0 / n), [0.0, 0.0, 0.0],
                               np.full(m, 2.0 * CORNER_SMOOTHNESS * h)))
     P = sparse.diags(weights).tocsc()
     q = np.zeros(size)
-    q[t], q[u] = 1.0, ROAD_PENALTY
+    q[t], q[u], q[w] = 1.0, ROAD_PENALTY, STAND_PENALTY
     cones = [clarabel.ZeroConeT(zero_rows), clarabel.NonnegativeConeT(top - zero_rows)]
     return P, q, A, np.concatenate(b), cones
 

@@ -43,6 +43,7 @@ POOR_CHANGE_COST = 0.05
 # rule for a change made on gaps (HOLD_MIN of edge before the fixed move starts at a tenth
 # of an edge under 50 m, ``_change_span``): a test holds the two together
 CHANGE_ROOM = 40.0
+STANDING_GAP = 2.5  # m between standing cars (SUMO's default minGap)
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 ROOM_REACH = 4.0  # m: the road's width beside the centre-line is looked for this far
 # m: the lanes' ground is closed (widened, then narrowed) by this much, which fills the
@@ -91,6 +92,8 @@ class Centerline:
     # needs it, and most routes have none: the shapely work was a third of a fleet
     # vehicle's joining (barcelona_grid, fleet of 30)
     room: Callable[[bool], np.ndarray] | None = None
+    # (N,) per point: it lies in a junction (on a connection's internal lanes); None: not known
+    in_junction: np.ndarray | None = None
 
 
 def allowed_lanes(edge, vclass: str) -> list[int]:
@@ -487,11 +490,11 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
             add(_resample(lane.getShape(), spacing), lane, signal)
         if conn.getViaLaneID():
             signal = -1  # the junction's own lanes carried it
-    line = np.vstack(points)
+    line, stretch = np.vstack(points), np.asarray(stretches)
     return Centerline(line, np.concatenate(speeds), tuple(edge_ids), tuple(lane_ids),
                       tuple(signals), tuple(lights),
                       cache(partial(road_room, net, edges, vclass, lanes, taken, line,
-                                    np.asarray(stretches))))
+                                    stretch)), stretch % 2 == 1)
 
 
 def via_lanes(net, conn) -> list:
@@ -601,6 +604,37 @@ class LaneBeside(NamedTuple):
     s_from: float
     s_to: float
     s_origin: float
+
+
+def standing_overhang(net, path, front: float, length: float, width: float,
+                      gap: float = STANDING_GAP) -> float:
+    """Largest overhang [m] over its lane of a body ``length`` m long and ``width`` m wide,
+    its CoG ``front`` m behind the front bumper on ``path`` and heading along it, where the
+    car may stand before a junction: the front bumper at the end of the last lane the path
+    runs on before each junction, or as far back as one car more and a standing gap of
+    ``gap`` m, the CoG on that lane's edge (where SUMO's cars stand for a light, a foe or a
+    queue, each on one lane). 0 within the lane."""
+    import shapely
+
+    worst, p = 0.0, path.path
+    labels = path.labels_at(p.s)
+    corners = [(front, 1), (front, -1), (front - length, 1), (front - length, -1)]
+    for j in range(1, len(labels)):
+        if not (labels[j][0].startswith(":") and not labels[j - 1][0].startswith(":")):
+            continue
+        edge_id, index = labels[j - 1]
+        lane = net.getEdge(edge_id).getLane(index)
+        line = shapely.LineString(lane.getShape())
+        near = (p.s >= p.s[j] - front - length - gap) & (p.s <= p.s[j] - front)
+        for k in np.flatnonzero(near).tolist():
+            if labels[k][0] != edge_id:  # on an edge too short to stand on
+                continue
+            c, s = math.cos(p.heading[k]), math.sin(p.heading[k])
+            for along, side in corners:
+                lat = 0.5 * width * side
+                corner = shapely.Point(p.x[k] + along * c - lat * s, p.y[k] + along * s + lat * c)
+                worst = max(worst, line.distance(corner) - 0.5 * lane.getWidth())
+    return worst
 
 
 def lanes_beside(net, path, front: float, width: float) -> list[LaneBeside]:
