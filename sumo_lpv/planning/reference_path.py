@@ -124,17 +124,17 @@ class ReferencePath:
         y = np.interp(s, s_raw, pts[:, 1])
         xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         cut = np.hypot(xs - x, ys - y)
-        stand = np.zeros(n, dtype=bool) if in_junction is None else _before_junctions(
-            s, np.interp(s, s_raw, np.asarray(in_junction, dtype=float)[keep]) > 0.5)
-        sharp = cut > CORNER_CUT
-        if sharp.any() and room is not None:  # round them within the road
+        if cut.max() > CORNER_CUT and room is not None:  # round them within the road
 
             @cache
             def road(beside: bool) -> np.ndarray:
                 width = np.asarray(room(beside), dtype=float)[keep]
                 return np.column_stack([np.interp(s, s_raw, side) for side in width.T])
 
-            x, y = _round_corners(x, y, s, sharp, CORNER_SHARE * max_curvature, road, stand)
+            stand = np.zeros(n, dtype=bool) if in_junction is None else _before_junctions(
+                s, np.interp(s, s_raw, np.asarray(in_junction, dtype=float)[keep]) > 0.5)
+            x, y = _round_corners(x, y, s, cut > CORNER_CUT, CORNER_SHARE * max_curvature,
+                                  road, stand)
             xs, ys, s_smooth, heading, curvature = _fit(x, y, s, smoothing, max_curvature)
         nearest = np.clip(np.searchsorted(s_raw, s), 0, len(s_raw) - 1)
         # a stop line is the last point before a run of points carrying a signal
