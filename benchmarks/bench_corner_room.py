@@ -5,12 +5,11 @@ path as a run builds it (``ego.reference_path``): routes refused (no drivable pa
 per route the largest overhang [m] of the car's body, centred on the path, over the line
 into a lane beside of the same direction (lanes of the edge the path changes lanes on are
 left out: there it crosses by design), and of the body over its own lane where it may
-stand before a junction (``network.standing_overhang``). Counted: routes with an overhang over
-0.3 m. The
-networks: barcelona_grid, the Berlin scenario's network where it is beside the repository
-(``../shared``), and netgenerate's rand (two and three lanes), spider (two lanes) and grid
-(three lanes), built here. Also the time the paths took to build (the first includes
-importing what rounding a corner needs).
+stand before a junction (``network.standing_overhang``). Counted: routes with an overhang
+over 0.3 m. The networks: barcelona_grid, the Berlin scenario's network where it is
+beside the repository (``../shared``), and netgenerate's rand (two and three lanes),
+spider (two lanes) and grid (three lanes), built here. Also the time the paths took to
+build (the first includes importing what rounding a corner needs).
 """
 
 from __future__ import annotations
