@@ -44,7 +44,9 @@ as the target lane's leader and follower gaps allow (``gaps_allow``, no dwell, n
 the route needs it), and until then treats the start of the fixed move (less HOLD_MARGIN) as
 a stop it may not pass (``wait_at``; seen from the edges before, so it slows in time): if the
 gap never comes it waits there, in its lane, for one; while it waits it keeps SWING_OUT_ROOM
-to a slow leader. No lateral move starts while a car is beside it on the target lane.
+to a slow leader. A change to the right waits SWAP_STAGGER m earlier than one to the left,
+so that two cars swapping lanes never wait alongside, each in the other's gap. No lateral
+move starts while a car is beside it on the target lane.
 Changes across two lanes at once, and those on edges too short to wait on (the short links
 of the Diagonal's junctions), keep the fixed move (with the planner's side constraint).
 Known weakness: stopped inside such a move, the ego stands across two lanes, and SUMO's
@@ -123,6 +125,14 @@ FULL_ROOM = 20.0
 # assumes: a test holds the two together)
 HOLD_MIN = 4.0
 HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
+# m: a change to the right waits this much earlier than one to the left on the same edge
+# (as far as HOLD_MIN allows), so that two cars swapping lanes do not wait alongside, each in
+# the other's gap: a car's length (5 m) and a gap beyond the planner's follower window
+# (FOLLOWER_WINDOW at 1 m/s over SUMO's 2.5 m minimum gap, 1 m to spare). Waiting at the
+# same place, two fleet cars stood side by side on R4e3 for 300 s (penetration study, share
+# 1.0, density 40, seed 4); staggered, the left-changer changes ahead of the other, which
+# changes behind it
+SWAP_STAGGER = 10.0
 # m of an edge the CoG has driven before a change is begun there: SUMO inserts departing
 # cars at the start of a lane (departPos base, at up to the lane's speed), and neither its
 # insertion nor the car inserted sees a car whose body is already over the line into that
@@ -465,9 +475,12 @@ class LanePlan:
                 continue
             start = planned_change_start(self.net, self.route[k], lanes)
             begin, end = stretches[k]
-            wait = begin + start - HOLD_MARGIN
-            if start >= HOLD_MIN and end - wait >= MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN:
-                found.append(PlannedChange(k, *lanes, wait))
+            if start < HOLD_MIN or end - (begin + start - HOLD_MARGIN) < (
+                    MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN):
+                continue
+            if lanes[1] < lanes[0]:  # to the right: SWAP_STAGGER earlier
+                start = max(start - SWAP_STAGGER, HOLD_MIN)
+            found.append(PlannedChange(k, *lanes, begin + start - HOLD_MARGIN))
         return found
 
     def continuations(self, edge: str) -> dict[int, tuple[str, str, float]]:

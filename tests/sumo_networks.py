@@ -259,3 +259,18 @@ def crossroads_behind_a_junction(folder: Path) -> Path:
     edges = "\n".join(edge(a, b, major) for a, b, major in pairs)
     return _netconvert(folder, "crossroads_behind_a_junction", nodes, edges,
                        "--no-turnarounds", "true")
+
+
+def swap_lanes(folder: Path) -> Path:
+    """Two-lane roads A->B->C (250 m, 150 m); at C a one-lane road left to D (from lane 1
+    only) and one right to F (from lane 0 only), 150 m each; apart from them a one-lane
+    road G->H (1500 m) for an ego out of the way."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 250, 0), ("C", 400, 0), ("D", 400, 150),
+                       ("F", 400, -150), ("G", 0, 500), ("H", 1500, 500)))
+    edges = ('<edge id="AB" from="A" to="B" numLanes="2" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="2" speed="13.89"/>\n'
+             '<edge id="CD" from="C" to="D" numLanes="1" speed="13.89"/>\n'
+             '<edge id="CF" from="C" to="F" numLanes="1" speed="13.89"/>\n'
+             '<edge id="GH" from="G" to="H" numLanes="1" speed="13.89"/>')
+    return _netconvert(folder, "swap_lanes", nodes, edges, "--no-turnarounds", "true")

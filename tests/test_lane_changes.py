@@ -542,6 +542,47 @@ def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_firs
     assert plan.wait_at(path, past, 100.0, "BC", 0) == math.inf
 
 
+def test_two_cars_swapping_lanes_wait_apart_and_both_change(tmp_path):
+    """On swap_lanes two fleet cars enter side by side, one on each lane, each to turn
+    from the other's lane at C: their plans change lane on BC, the right-changer waits
+    SWAP_STAGGER before the left-changer. Waiting at the same place (main before), each
+    stood in the other's gap until the end of the run; now the left-changer changes ahead,
+    the other behind it, and both make their turns without a collision."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import path_shaping, reference_path
+    from sumo_lpv.lane_change import SWAP_STAGGER, LanePlan
+    from sumo_lpv.vehicle import VehicleParams
+
+    net_file = sumo_networks.swap_lanes(tmp_path / "net")
+    net = read_net(net_file)
+    params, planner = VehicleParams(), PlannerConfig()
+    waits = {}
+    for turn, first_lane in (("CD", 0), ("CF", 1)):
+        route = ["AB", "BC", turn]
+        path = reference_path(net, route, params, planner, first_lane=first_lane)
+        plan = LanePlan(net, route, "passenger", *path_shaping(params, planner), first_lane)
+        waits[turn] = plan.wait_at(path, 200.0, 200.0, "AB", first_lane)
+    assert waits["CF"] == pytest.approx(waits["CD"] - SWAP_STAGGER, abs=0.5)
+
+    routes = tmp_path / "swap.rou.xml"
+    routes.write_text("<routes>\n" + "".join(
+        f'<vehicle id="{name}" depart="0" departLane="{lane}" departSpeed="max">'
+        f'<route edges="AB BC {turn}"/></vehicle>\n'
+        for name, lane, turn in (("left", 0, "CD"), ("right", 1, "CF"))) + "</routes>\n")
+    scenario = load_scenario(net_file, {
+        "density": 0.0, "routes": [str(routes)], "duration": 80.0, "fleet": {"count": 2},
+        "ego": {"route": ["GH"]}, "output": {"plots": False}})
+    summary = execute(scenario, tmp_path / "run").summary
+    assert summary["fleet_collisions"] == 0 and summary["fleet_planned_lane_changes"] == 2
+    vehicles = pd.read_csv(tmp_path / "run" / "fleet_vehicles.csv").set_index("vehicle_id")
+    assert set(vehicles["left_because"]) <= {"finished", "arrived"}
+    rows = pd.read_parquet(tmp_path / "run" / "fleet_trajectory.parquet")
+    for name, turn in (("left", "CD"), ("right", "CF")):
+        assert (rows[rows["vehicle_id"] == name]["edge"] == turn).any()
+
+
 def test_no_change_is_begun_in_the_first_metres_of_an_edge(tmp_path):
     """On left_turn_lane's 250 m AB, a standing leader ahead and lane 1 free: within
     START_MARGIN of AB's start, where SUMO inserts departing cars unseen by a body over
