@@ -31,6 +31,29 @@ from sumo_lpv.planning.junction import (
 )
 from sumo_lpv.run import execute
 
+def test_the_nearest_point_on_a_polyline_is_the_one_shapely_finds():
+    """``planning.path.nearest_on_polyline``, which the conflict areas are found with,
+    against shapely (GEOS) on random curved polylines, points near and far, a polyline
+    with a repeated vertex among them: the same arc lengths and distances (1e-9 m)."""
+    import shapely
+
+    from sumo_lpv.planning.path import nearest_on_polyline
+
+    rng = np.random.default_rng(3)
+    for case in range(30):
+        heading = np.cumsum(rng.normal(0.0, 0.4, 12))
+        step = rng.uniform(0.2, 3.0, 12)
+        lx = np.concatenate(([0.0], np.cumsum(step * np.cos(heading))))
+        ly = np.concatenate(([0.0], np.cumsum(step * np.sin(heading))))
+        if case % 5 == 0:
+            lx, ly = np.insert(lx, 4, lx[4]), np.insert(ly, 4, ly[4])
+        px, py = rng.uniform(-10.0, 25.0, 40), rng.uniform(-15.0, 15.0, 40)
+        along, distance = nearest_on_polyline(px, py, lx, ly)
+        line, points = shapely.LineString(np.column_stack((lx, ly))), shapely.points(px, py)
+        assert along == pytest.approx(shapely.line_locate_point(line, points), abs=1e-9)
+        assert distance == pytest.approx(shapely.distance(points, line), abs=1e-9)
+
+
 GO_PROFILE = GoProfile(accel=2.0, slow_accel=1.0, cap=8.0)
 STANDING = Ego(front=0.0, speed=0.0, length=4.6, min_gap=2.5, emergency_decel=6.0)
 LANE_SPEED = 13.89  # m/s

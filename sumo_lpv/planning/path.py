@@ -152,3 +152,31 @@ def project_point(grid, px, py, x, y, s_hint, window):
         if d < best_d:
             best_s, best_d = grid[a] + t * (grid[a + 1] - grid[a]), d
     return best_s
+
+
+@njit(cache=True)
+def nearest_on_polyline(px, py, lx, ly):
+    """(along, distance): for each point (``px[i]``, ``py[i]``) [m], the arc length [m] of
+    the nearest point of the polyline through (``lx``, ``ly``) along it, and its distance
+    [m] from it; the first of equally near segments, as shapely's ``line_locate_point`` and
+    ``distance`` (GEOS), which cost 7 to 20 times as much per call on the short arrays of
+    a junction (``sumo.junctions``: a sixth of a fleet's loop)."""
+    m = len(lx)
+    run = np.zeros(m)  # m along the polyline at each vertex
+    for k in range(m - 1):
+        run[k + 1] = run[k] + math.hypot(lx[k + 1] - lx[k], ly[k + 1] - ly[k])
+    along, distance = np.empty(len(px)), np.empty(len(px))
+    for i in range(len(px)):
+        best, at = np.inf, 0.0
+        for k in range(m - 1):
+            dx, dy = lx[k + 1] - lx[k], ly[k + 1] - ly[k]
+            length2 = dx * dx + dy * dy
+            t = 0.0
+            if length2 > 0.0:
+                t = min(max(((px[i] - lx[k]) * dx + (py[i] - ly[k]) * dy) / length2, 0.0), 1.0)
+            qx, qy = lx[k] + t * dx - px[i], ly[k] + t * dy - py[i]
+            d2 = qx * qx + qy * qy
+            if d2 < best:
+                best, at = d2, run[k] + t * (run[k + 1] - run[k])
+        along[i], distance[i] = at, math.sqrt(best)
+    return along, distance

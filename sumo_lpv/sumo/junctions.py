@@ -30,6 +30,7 @@ import numpy as np
 import shapely
 
 from sumo_lpv.planning.junction import Approach, Area, Foe
+from sumo_lpv.planning.path import nearest_on_polyline
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.conventions import STOP_STATES
@@ -126,8 +127,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     ego = links.by_via.get(via)
     if ego is None or not links.has_foes:
         return None
-    xy = np.column_stack((path.path.x[k:j], path.path.y[k:j]))
-    points = shapely.points(xy)
+    points = (path.path.x[k:j], path.path.y[k:j])
     s = path.path.s[k:j]
     conflicts = []
     for foe, yields in links.foes_of(ego):
@@ -137,8 +137,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
     splits = [float(s[i]) for i in range(1, j - k) if labels[k + i] != labels[k + i - 1]]
-    through = shapely.LineString(np.column_stack((path.path.x[k - 1:j + 1],
-                                                  path.path.y[k - 1:j + 1])))
+    through = (path.path.x[k - 1:j + 1], path.path.y[k - 1:j + 1])
     shared = tuple(_shared_start(links.line(net, c), through, entry)
                    for c in links.leaving(ego.getFromLane()))
     return Crossing(f"{node.getID()}@{entry:.0f}", entry, exit_, _signal(ego),
@@ -151,14 +150,15 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
 
 class _LinkLine(NamedTuple):
     """A link's internal lanes as one line: their IDs, where each ends along the line (m,
-    by SUMO's lane lengths, and by the drawn shapes), and points every LINK_STEP m."""
+    by SUMO's lane lengths, and by the drawn shapes), the line's vertices and points every
+    LINK_STEP m along it (x, y arrays, m)."""
 
     lanes: tuple[str, ...]
     ends: tuple[float, ...]
     drawn_ends: tuple[float, ...]
-    line: shapely.LineString
+    line: tuple[np.ndarray, np.ndarray]
     width: float  # m, of its first internal lane
-    points: np.ndarray  # shapely points
+    points: tuple[np.ndarray, np.ndarray]
 
 
 class _Feeder(NamedTuple):
@@ -231,12 +231,14 @@ class _JunctionLinks:
             lanes = via_lanes(net, conn)
             line = shapely.LineString(np.vstack([lane.getShape() for lane in lanes]))
             drawn = np.cumsum([shapely.LineString(lane.getShape()).length for lane in lanes])
+            vertices = shapely.get_coordinates(line)
+            points = shapely.get_coordinates(shapely.line_interpolate_point(
+                line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP)))
             found = self._lines[conn] = _LinkLine(
                 tuple(lane.getID() for lane in lanes),
                 tuple(np.cumsum([lane.getLength() for lane in lanes]).tolist()),
-                tuple(drawn.tolist()), line, lanes[0].getWidth(),
-                shapely.line_interpolate_point(
-                    line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP)))
+                tuple(drawn.tolist()), (vertices[:, 0].copy(), vertices[:, 1].copy()),
+                lanes[0].getWidth(), (points[:, 0].copy(), points[:, 1].copy()))
         return found
 
     def side(self, net, foe) -> _FoeSide:
@@ -265,15 +267,15 @@ def _links(net, node) -> _JunctionLinks:
     return found
 
 
-def _conflict(foe: _FoeSide, foe_yields: bool, points, s: np.ndarray, ego_width: float,
-              out_edge: str) -> Conflict | None:
-    """The foe link's area on the path points ``points`` (arc lengths ``s``, m), if they
-    come near it; ``out_edge``: the edge the path leaves the junction on."""
-    line = foe.link.line
-    near = shapely.distance(points, line) < 0.5 * (ego_width + foe.link.width)
+def _conflict(foe: _FoeSide, foe_yields: bool, points: tuple[np.ndarray, np.ndarray],
+              s: np.ndarray, ego_width: float, out_edge: str) -> Conflict | None:
+    """The foe link's area on the path points ``points`` (x, y [m]; arc lengths ``s``,
+    m), if they come near it; ``out_edge``: the edge the path leaves the junction on."""
+    along, distance = nearest_on_polyline(*points, *foe.link.line)
+    near = distance < 0.5 * (ego_width + foe.link.width)
     if not near.any():
         return None
-    along = shapely.line_locate_point(line, points[near])
+    along = along[near]
     foe_enter, foe_exit = float(along.min()), float(along.max())
     watches = [Watch(lane, foe_enter - end, (), None)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
@@ -329,9 +331,10 @@ def _upstream(foe: _FoeSide, offset: float, then: tuple[str, ...]) -> list[Watch
     return found
 
 
-def _shared_start(link: _LinkLine, through, entry: float) -> SharedStart:
-    """A link from the ego's incoming lane (``through``: the path's line across the
-    junction, starting at arc length ``entry`` [m]).
+def _shared_start(link: _LinkLine, through: tuple[np.ndarray, np.ndarray],
+                  entry: float) -> SharedStart:
+    """A link from the ego's incoming lane (``through``: x, y [m] of the path's points
+    across the junction, starting at arc length ``entry`` [m]).
 
     SUMO's ``getLeader`` follows the lanes SUMO has the ego on: a car that turns off onto
     another link drops out of it as soon as its front is on that link, while its rear may
@@ -340,9 +343,8 @@ def _shared_start(link: _LinkLine, through, entry: float) -> SharedStart:
     (barcelona_grid, density 120, seeds 4-6: the ego started behind a car waiting on a
     permissive left turn's second internal lane and hit it, the car going straight or
     turning too)."""
-    return SharedStart(link.lanes, link.ends,
-                       entry + shapely.line_locate_point(through, link.points),
-                       shapely.distance(link.points, through))
+    along, distance = nearest_on_polyline(*link.points, *through)
+    return SharedStart(link.lanes, link.ends, entry + along, distance)
 
 
 def _signal(conn) -> tuple[str, int] | None:

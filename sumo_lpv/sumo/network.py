@@ -648,14 +648,14 @@ def lanes_beside(net, path, front: float, width: float) -> list[LaneBeside]:
     a car there: the ego, rounding a 135 deg corner over the mouth of the lane beside its
     own, ran into a fleet car standing at its start (penetration study, share 0.3, density
     120, seed 1, :d11_3 onto Dne10_1)."""
-    import shapely
+    from sumo_lpv.planning.path import nearest_on_polyline
 
     p = path.path
     s = p.s + front
     labels = path.labels_at(s)
     edges = np.array([e for e, _ in labels])
     indices = np.array([i for _, i in labels])
-    bumpers = shapely.points(p.x + front * np.cos(p.heading), p.y + front * np.sin(p.heading))
+    bumpers_x, bumpers_y = p.x + front * np.cos(p.heading), p.y + front * np.sin(p.heading)
     internal = np.char.startswith(edges, ":")
     found = []
     for edge_id in dict.fromkeys(e for e in edges if not e.startswith(":")):
@@ -664,23 +664,24 @@ def lanes_beside(net, path, front: float, width: float) -> list[LaneBeside]:
         while first > 0 and internal[first - 1]:  # the junction before it
             first -= 1
         span = np.arange(first, int(on[-1]) + 1)
-        runs = []  # per lane: (lane, its line, where the bumper is along it, in its corridor)
+        runs = []  # per lane: (lane, its length, where the bumper is along it, in its corridor)
         beside = False
         for lane in net.getEdge(edge_id).getLanes():
-            line = shapely.LineString(lane.getShape())
-            at = shapely.line_locate_point(line, bumpers[span])
-            near = ((shapely.distance(line, bumpers[span]) < 0.5 * (lane.getWidth() + width))
-                    & (at > 0.0) & (at < line.length))
+            shape = np.asarray(lane.getShape(), dtype=float)
+            length = float(np.hypot(*np.diff(shape, axis=0).T).sum())  # m, as drawn
+            at, off = nearest_on_polyline(bumpers_x[span], bumpers_y[span],
+                                          shape[:, 0].copy(), shape[:, 1].copy())
+            near = (off < 0.5 * (lane.getWidth() + width)) & (at > 0.0) & (at < length)
             own = (edges[span] == edge_id) & (indices[span] == lane.getIndex())
             beside |= bool((near & ~own).any())
-            runs.append((lane, line, at, np.flatnonzero(near)))
+            runs.append((lane, length, at, np.flatnonzero(near)))
         if not beside:
             continue  # the bumper keeps to the path's own lane: SUMO's leader is the one
         # it runs between lanes here: every lane it runs over, its own too (where the path
         # changes lanes, its label is the lane it changes to from the edge's start on)
-        for lane, line, at, over in runs:
+        for lane, length, at, over in runs:
             if len(over) and at[over[0]] <= BESIDE_MOUTH:
-                found.append(LaneBeside(lane.getID(), float(line.length),
+                found.append(LaneBeside(lane.getID(), length,
                                         float(s[span[over[0]]]), float(s[span[over[-1]]]),
                                         float(s[span[over[0]]] - at[over[0]])))
     return found
