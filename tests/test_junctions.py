@@ -31,6 +31,7 @@ from sumo_lpv.planning.junction import (
 )
 from sumo_lpv.run import execute
 
+
 def test_the_nearest_point_on_a_polyline_is_the_one_shapely_finds():
     """``planning.path.nearest_on_polyline``, which the conflict areas are found with,
     against shapely (GEOS) on random curved polylines, points near and far, a polyline
