@@ -29,6 +29,7 @@ from sumo_lpv.lane_change import (
 )
 from sumo_lpv.planning import junction
 from sumo_lpv.planning.local_planner import LocalPlanner, PlannerLimits, Traffic
+from sumo_lpv.planning.path import nearest_on_polyline
 from sumo_lpv.planning.progress import waiting_for
 from sumo_lpv.planning.reference_path import ReferencePath, StopLine
 from sumo_lpv.planning.slip import SteadySlip
@@ -221,6 +222,7 @@ class EgoDriver(Ego):
         self._net = net
         # the lanes beside a path (``_with_leader_beside``), worked out once per path
         self._beside: tuple[ReferencePath | None, list[LaneBeside]] = (None, [])
+        self._lane_lines: dict[str, tuple[np.ndarray, np.ndarray, float] | None] = {}
         self.junction_counts = junction.DecisionCounts()
         self.junctions: JunctionsAhead | None = None
 
@@ -275,7 +277,7 @@ class EgoDriver(Ego):
         """What SUMO reports around the car, the signal ahead and the planner's update for
         the coming step (kept in ``sur``, ``light`` and ``traffic`` for ``place``)."""
         sur = self.backend.surroundings(self.vehicle_id, self.planner_config.horizon,
-                                        self._change_side)
+                                        self._change_side, self._stops_in_lane())
         front = self.s + self.front
         if self.junctions is not None:
             sur = self.junctions.with_leader_in_junction(front, sur)
@@ -285,6 +287,46 @@ class EgoDriver(Ego):
         self.traffic = self._traffic(sur, self.light, self._wait)
         self.planner.update(self.s, self.plant.x[3],  # type: ignore[union-attr]
                             self._with_room(self.traffic, sur, front))
+
+    def _stops_in_lane(self) -> bool:
+        """While a lane change is coming or under way: whether, braking now at
+        ``max_decel``, the car would stand with its body within the lane SUMO had it on at
+        the last step (its front bumper's path point there, m from that lane's centre line,
+        plus half its width, within half the lane's width). Only then may a follower on the
+        lane it changes to make it drop back (``SumoBackend.surroundings``): braked for one
+        later, it crept on across as it slowed (the move follows the path, not the clock),
+        stood with its body over the line, unseen on that lane, and drove on into that
+        follower once the body was over it (penetration study, share 1.0, density 120, seed
+        2: bg83 on C3s4 at 281.5 s, bg227 on Dne6 at 291.5 s); braked with the body already
+        over the line, it stood in front of the follower as soon as SUMO had it on that
+        lane (barcelona_grid, density 160, seed 2: TTC 0.68 s and 0.73 s)."""
+        if not self._change_side:
+            return True
+        sur = self.sur
+        lane = self._lane_line(f"{sur.edge}_{sur.lane_index}")
+        if lane is None:
+            return True
+        speed = float(self.plant.x[3])
+        stop = self.s + self.front + speed * speed / (2.0 * self.planner_config.max_decel)
+        x, y = self.path.path.at(stop)[:2]
+        off = float(nearest_on_polyline(np.array([x]), np.array([y]), lane[0], lane[1])[1][0])
+        return off + 0.5 * self.width < lane[2]
+
+    def _lane_line(self, lane_id: str) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """(x, y) of the lane's centre line [m] and its half width [m] (None: not a lane of
+        the network the ego knows, or an internal one)."""
+        if lane_id not in self._lane_lines:
+            found = None
+            if not lane_id.startswith(":"):
+                try:
+                    lane = self._net.getLane(lane_id)
+                except (KeyError, IndexError, ValueError):
+                    lane = None
+                if lane is not None:
+                    shape = np.asarray(lane.getShape(), dtype=float)
+                    found = (shape[:, 0].copy(), shape[:, 1].copy(), 0.5 * lane.getWidth())
+            self._lane_lines[lane_id] = found
+        return self._lane_lines[lane_id]
 
     def _with_leader_beside(self, front: float, sur: Surroundings) -> Surroundings:
         """``sur`` with, as its leader, a nearer car within the horizon on a lane the front

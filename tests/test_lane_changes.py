@@ -39,7 +39,6 @@ from sumo_lpv.sumo.backend import (
     LaneVehicle,
     NeighbourLane,
     gap_behind_follower,
-    over_the_line,
 )
 from sumo_lpv.sumo.network import (
     CHANGE_ROOM,
@@ -192,12 +191,83 @@ def test_a_follower_beside_is_dropped_behind_by_its_whole_length_and_gap(gap):
     assert gap_behind_follower(gap, 4.6, 5.0) < 0.0
 
 
-def test_a_body_over_the_line_is_over_it_on_its_own_side_only():
-    """1.8 m wide on a 3.2 m lane: the body reaches the left line 0.7 m left of the centre."""
-    assert not over_the_line(0.6, 1, 1.8, 3.2)
-    assert over_the_line(0.8, 1, 1.8, 3.2)
-    assert not over_the_line(0.8, -1, 1.8, 3.2)
-    assert over_the_line(-0.8, -1, 1.8, 3.2)
+def test_a_follower_may_make_the_car_drop_back_only_while_it_would_stop_in_its_lane():
+    """``EgoDriver._stops_in_lane`` on a change from lane 0 (y = 0) to lane 1 that begins at
+    x = 100 m (a 30 m blend, 1.8 m wide car, front bumper 1.5 m ahead of the CoG, 3 m/s^2):
+    standing before the move, or slow enough to stop before the body reaches the line, it
+    would; fast enough that braking carries the body over the line, it would not (it then
+    drives on across, as braked it crept over the line into the follower's way); no change
+    coming: yes."""
+    from types import SimpleNamespace
+
+    from sumo_lpv.ego import EgoDriver
+    from sumo_lpv.sumo.backend import Surroundings
+
+    path = changed_path(_path(_line(0.0, 0)), 100.0, 30.0, _line(LANE_WIDTH, 1),
+                        smoothing=2.0, max_curvature=0.15)
+    lane = SimpleNamespace(getShape=lambda: [(0.0, 0.0), (300.0, 0.0)],
+                           getWidth=lambda: LANE_WIDTH)
+    car = SimpleNamespace(_change_side=1, sur=Surroundings("E", 0, 0.0, "", math.inf, 0.0),
+                          path=path, s=0.0, front=1.5, width=1.8, plant=None,
+                          planner_config=SimpleNamespace(max_decel=3.0), _lane_lines={},
+                          _net=SimpleNamespace(getLane=lambda lane_id: lane))
+    car._lane_line = lambda lane_id: EgoDriver._lane_line(car, lane_id)  # type: ignore[arg-type]
+
+    def stops(s: float, speed: float, side: int = 1) -> bool:
+        car.s, car._change_side = s, side
+        car.plant = SimpleNamespace(x=np.array([s, 0.0, 0.0, speed]))
+        return EgoDriver._stops_in_lane(car)  # type: ignore[arg-type]
+
+    # the blend starts 4 m on (twice the smoothing); the body reaches the line 0.7 m across:
+    # the front bumper at x = 104 + 30 / pi * acos(1 - 0.7 / 1.6) = 113.3 m
+    assert stops(90.0, 0.0) and stops(100.0, 3.0)  # the front stops at 103.0 m
+    assert stops(100.0, 7.0)  # at 109.7 m
+    assert not stops(100.0, 10.0)  # 16.7 m to stop: the front at 118.2 m
+    assert not stops(113.0, 0.0)  # standing with its front at 114.5 m
+    assert stops(113.0, 0.0, side=0)
+
+
+def test_a_car_ahead_with_its_body_over_the_line_into_the_lane_is_a_leader(nets):
+    """SUMO has a car on one lane only: one standing on AB_1 with its body 0.3 m over the
+    line into AB_0 is the leader of a car on AB_0 behind it (the gap from bumper to
+    bumper), not when it stands in its lane's centre, nor over the line on its other side,
+    nor beyond the look-ahead."""
+    import math
+
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
+                   "--no-warnings"])
+    try:
+        v, lane = backend.api.vehicle, backend.api.lane
+        backend.api.route.add("r", ["AB"])
+        for vid, index, pos in (("me", 0, 40.0), ("across", 1, 70.0)):
+            v.add(vid, "r", departLane=str(index), departPos=str(pos), departSpeed="0")
+            v.setLaneChangeMode(vid, 0)
+            v.setSpeed(vid, 0.0)
+        backend.step()
+        (x0, y0), (x1, y1) = lane.getShape("AB_1")[:2]
+        heading = math.atan2(y1 - y0, x1 - x0)
+        fx, fy = v.getPosition("across")
+
+        def leader_with_offset(offset: float, look_ahead: float = 100.0):
+            """The leader of "me" with "across" placed ``offset`` m left of AB_1's centre."""
+            v.moveToXY("across", "AB", 1, fx - offset * math.sin(heading),
+                       fy + offset * math.cos(heading), v.getAngle("across"), 2)
+            backend.step()
+            assert v.getLaneID("across") == "AB_1"
+            sur = backend.surroundings("me", look_ahead)
+            return sur.leader_id, sur.leader_gap
+
+        width = v.getWidth("across")
+        over = 0.5 * lane.getWidth("AB_1") - 0.5 * width + 0.3  # m right of the centre
+        found, gap = leader_with_offset(-over)
+        assert found == "across"
+        assert gap == pytest.approx(70.0 - v.getLength("across") - 40.0, abs=0.1)
+        assert leader_with_offset(0.0)[0] == ""
+        assert leader_with_offset(over)[0] == ""
+        assert leader_with_offset(-over, look_ahead=20.0)[0] == ""
+    finally:
+        backend.close()
 
 
 @pytest.mark.parametrize("through", [{0: 0.0}, {0: 0.0, 1: 1.0}])

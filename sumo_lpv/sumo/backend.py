@@ -91,6 +91,12 @@ SUMO_SIGNALS = -1  # setSignals: SUMO sets the vehicle's signals again
 # step, side by side (penetration study, share 0.3, density 40, seed 2, R4e6 at 368 s): a
 # change is not begun into a lane such a car shows it changes into
 CONTEST_MARGIN = 5.0
+# m: a vehicle ahead on a lane beside whose body reaches this far or more over the line into
+# the vehicle's lane is a leader too (``ApiBackend.surroundings``): SUMO has a car on one
+# lane only, and its getLeader knows only the cars on the lanes the vehicle is on; fleet cars
+# drove into cars that stood or crept across the line mid lane change, unseen (penetration
+# study, share 1.0, density 120, seed 2: bg346 into bg83 on C3s4 at 281.5 s, bg83 0.6 m over)
+INTRUSION = 0.1
 
 
 def gap_behind_follower(gap: float, own_length: float, follower_length: float) -> float:
@@ -101,13 +107,6 @@ def gap_behind_follower(gap: float, own_length: float, follower_length: float) -
     follower 15 m back counted as a leader 10 m ahead, and the ego went on into the lane
     in front of it (barcelona_grid, density 80, seed 5, Dne13: hit by bg283 at 15 m/s)."""
     return -(gap + own_length + follower_length)
-
-
-def over_the_line(lateral_offset: float, side: int, width: float, lane_width: float) -> bool:
-    """A vehicle ``width`` m wide, ``lateral_offset`` m left of its lane's centre (SUMO's
-    lateral lane position), has its body over the line to the ``side`` (+1 left, -1 right)
-    of its lane, ``lane_width`` m wide."""
-    return side * lateral_offset + 0.5 * width > 0.5 * lane_width
 
 
 class Surroundings(NamedTuple):
@@ -207,9 +206,11 @@ class SumoBackend(Protocol):
     def pose(self, vehicle_id: str) -> tuple[float, float, float, float]:
         """(x [m], y [m], yaw [rad], speed [m/s]) of the vehicle's CoG."""
 
-    def surroundings(self, vehicle_id: str, look_ahead: float,
-                     change_side: int = 0) -> Surroundings:
-        """What the vehicle's planner needs within ``look_ahead`` m."""
+    def surroundings(self, vehicle_id: str, look_ahead: float, change_side: int = 0,
+                     followers: bool = True) -> Surroundings:
+        """What the vehicle's planner needs within ``look_ahead`` m (``change_side``: the
+        side of a lane change coming or under way; ``followers``: whether a follower on
+        that side's lane may make it drop back)."""
 
     def lane_vehicles(self, lane_id: str) -> list[LaneVehicle]:
         """The vehicles on a lane now."""
@@ -269,6 +270,8 @@ class ApiBackend:
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
         self._indicated: dict[str, int] = {}  # the side each vehicle's blinker shows
         self._lane_lengths: dict[str, float] = {}  # m
+        self._lane_widths: dict[str, float] = {}  # m
+        self._lane_counts: dict[str, int] = {}  # per edge
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -445,10 +448,13 @@ class ApiBackend:
         x, y = front_bumper_to_cog(fx, fy, yaw, self.offset)
         return x, y, yaw, float(v.getSpeed(vehicle_id))
 
-    def surroundings(self, vehicle_id: str, look_ahead: float,
-                     change_side: int = 0) -> Surroundings:
-        """Leader and, when ``change_side`` is +1 (left) or -1 (right), the
-        nearest leader on that neighbouring lane (its gap is negative when alongside)."""
+    def surroundings(self, vehicle_id: str, look_ahead: float, change_side: int = 0,
+                     followers: bool = True) -> Surroundings:
+        """Leader (SUMO's, or a nearer car ahead on a lane beside with its body over the
+        line into the vehicle's lane: ``_intruding_leader``) and, when ``change_side`` is +1
+        (left) or -1 (right), the nearest leader on that neighbouring lane (its gap is
+        negative when alongside; with ``followers``, a follower there may be it:
+        ``_target_lane_constraint``)."""
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
         leader_id, gap, leader_speed = "", float("inf"), 0.0
@@ -457,30 +463,66 @@ class ApiBackend:
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
         lane_id = v.getLaneID(vehicle_id)
+        edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
+        index = int(lane) if lane else -1
+        if index >= 0 and not edge.startswith(":"):
+            intruding = self._intruding_leader(vehicle_id, edge, index, min(gap, look_ahead))
+            if intruding is not None:
+                leader_id, gap, leader_speed = intruding
         lateral_offset = float(v.getLateralLanePosition(vehicle_id))
         side_gap, side_speed = float("inf"), 0.0
         if change_side:
-            side_gap, side_speed = self._target_lane_constraint(
-                vehicle_id, change_side, lane_id, lateral_offset)
-        edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
+            side_gap, side_speed = self._target_lane_constraint(vehicle_id, change_side,
+                                                                followers)
         return Surroundings(
-            edge=edge, lane_index=int(lane) if lane else -1,
+            edge=edge, lane_index=index,
             lateral_offset=lateral_offset,
             leader_id=leader_id, leader_gap=gap, leader_speed=leader_speed,
             side_gap=side_gap, side_speed=side_speed,
         )
 
-    def _target_lane_constraint(self, vehicle_id: str, side: int, lane_id: str,
-                                lateral_offset: float) -> tuple[float, float]:
-        """(gap, speed) of the vehicle to stay behind on the lane changed to (the vehicle on
-        ``lane_id``, ``lateral_offset`` m left of its centre).
+    def _intruding_leader(self, vehicle_id: str, edge: str, index: int,
+                          within: float) -> tuple[str, float, float] | None:
+        """The nearest leader (getNeighbors) on the lanes beside lane ``index`` of ``edge``
+        closer than ``within`` m whose body reaches INTRUSION m or more over the line into
+        that lane: (ID, gap [m] from the front bumper to its rear, speed [m/s]), or None."""
+        v = self.api.vehicle
+        count = self._lane_counts.get(edge)
+        if count is None:
+            count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
+        found = None
+        for side, mode in ((1, NEIGHBOUR_LEADERS_LEFT), (-1, NEIGHBOUR_LEADERS_RIGHT)):
+            if not 0 <= index + side < count:
+                continue
+            for other, dist in v.getNeighbors(vehicle_id, mode):
+                gap = float(dist) + self._min_gap(vehicle_id)
+                if not 0.0 < gap < within:
+                    continue
+                over = (-side * float(v.getLateralLanePosition(other))
+                        + 0.5 * float(v.getWidth(other))
+                        - 0.5 * self._lane_width(v.getLaneID(other)))
+                if over >= INTRUSION:
+                    found, within = (other, gap, float(v.getSpeed(other))), gap
+        return found
 
-        Leaders there count with their gap; a follower there that is alongside or close
-        (within FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so
-        that the ego drops behind it before it changes lane; but only while its body is
-        still within its own lane (``over_the_line``): braking with its body already over
-        the line, it stood in front of that follower as soon as SUMO had it on that lane
-        (barcelona_grid, density 160, seed 2: TTC 0.68 s and 0.73 s).
+    def _lane_width(self, lane_id: str) -> float:
+        """The lane's width [m], read once."""
+        width = self._lane_widths.get(lane_id)
+        if width is None:
+            width = self._lane_widths[lane_id] = float(self.api.lane.getWidth(lane_id))
+        return width
+
+    def _target_lane_constraint(self, vehicle_id: str, side: int,
+                                followers: bool) -> tuple[float, float]:
+        """(gap, speed) of the vehicle to stay behind on the lane changed to.
+
+        Leaders there count with their gap; a follower there that is close (within
+        FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so that the
+        ego drops behind it before it changes lane: one alongside always, one behind with
+        ``followers`` only (the ego asks for those only while it can still stop with its
+        body in its lane: ``ego.EgoDriver._stops_in_lane``; not braked for, one alongside
+        on the far lane of a two-lane move was driven into: penetration study, share 1.0,
+        density 120, seed 2, C2n3 at 226.4 s, on the code before).
         """
         v = self.api.vehicle
         own_speed = float(v.getSpeed(vehicle_id))
@@ -490,15 +532,13 @@ class ApiBackend:
         for other, dist in v.getNeighbors(vehicle_id, mode):
             candidates.append((float(dist) + self._min_gap(vehicle_id),
                                float(v.getSpeed(other))))
-        in_own_lane = not over_the_line(lateral_offset, side, float(v.getWidth(vehicle_id)),
-                                        float(self.api.lane.getWidth(lane_id)))
-        followers = v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]) if in_own_lane else ()
-        for other, dist in followers:
+        for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
-            if dist < max(speed, 1.0) * FOLLOWER_WINDOW and speed >= own_speed - 1.0:
-                candidates.append((gap_behind_follower(
-                    float(dist) + float(v.getMinGap(other)), own_length,
-                    float(v.getLength(other))), speed))
+            gap = float(dist) + float(v.getMinGap(other))  # m, its front to the rear
+            if ((followers or gap <= 0.0) and dist < max(speed, 1.0) * FOLLOWER_WINDOW
+                    and speed >= own_speed - 1.0):
+                candidates.append((gap_behind_follower(gap, own_length,
+                                                       float(v.getLength(other))), speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
 
     def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
