@@ -44,9 +44,9 @@ as the target lane's leader and follower gaps allow (``gaps_allow``, no dwell, n
 the route needs it), and until then treats the start of the fixed move (less HOLD_MARGIN) as
 a stop it may not pass (``wait_at``; seen from the edges before, so it slows in time): if the
 gap never comes it waits there, in its lane, for one; while it waits it keeps SWING_OUT_ROOM
-to a slow leader. A change towards lane 0 waits up to SWAP_STAGGER m earlier than one away
-from it, so that two cars swapping lanes do not wait alongside, each in the other's gap. No
-lateral move starts while a car is beside it on the target lane.
+to a slow leader. A change to the right waits SWAP_STAGGER m earlier than one to the left,
+so that two cars swapping lanes never wait alongside, each in the other's gap. No lateral
+move starts while a car is beside it on the target lane.
 Changes across two lanes at once, and those on edges too short to wait on (the short links
 of the Diagonal's junctions), keep the fixed move (with the planner's side constraint).
 Known weakness: stopped inside such a move, the ego stands across two lanes, and SUMO's
@@ -125,15 +125,18 @@ FULL_ROOM = 20.0
 # assumes: a test holds the two together)
 HOLD_MIN = 4.0
 HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
-# m: a change towards lane 0 (to the right in right-hand traffic) waits this much earlier
-# than one away from it on the same edge, so that two cars swapping lanes do not wait
-# alongside, each in the other's gap: a car's length (5 m) and a gap beyond the planner's
-# follower window (FOLLOWER_WINDOW at 1 m/s over SUMO's 2.5 m minimum gap, 1 m to spare).
-# Waiting at the same place, two fleet cars stood side by side on R4e3 for 300 s
-# (penetration study, share 1.0, density 40, seed 4); staggered, the one changing away from
-# lane 0 changes ahead of the other, which changes behind it. Only as far as the edge
-# allows (``_earliest_start``): on shorter edges (barcelona_grid's 82-102 m blocks) the
-# stagger is smaller, and such a pair may still wait for each other (known weakness)
+# m: a change to the right waits this much earlier than one to the left on the same edge
+# (as far as HOLD_MIN allows), so that two cars swapping lanes do not wait alongside, each in
+# the other's gap: a car's length (5 m) and a gap beyond the planner's follower window
+# (FOLLOWER_WINDOW at 1 m/s over SUMO's 2.5 m minimum gap, 1 m to spare). Waiting at the
+# same place, two fleet cars stood side by side on R4e3 for 300 s (penetration study, share
+# 1.0, density 40, seed 4); staggered, the left-changer changes ahead of the other, which
+# changes behind it. The price, not yet measured: on edges under about 102 m the wait moves
+# into the first START_MARGIN m, which lets such a change begin there. Kept out of them
+# instead, the wait lay just past START_MARGIN, too near to change at speed: the default
+# barcelona_grid run braked to 1 m/s on R1w0 for it, missed a green and did not finish in
+# its 1500 s (and where the wait lay at START_MARGIN exactly, the car stood a little short
+# of it, held back by START_MARGIN, for good)
 SWAP_STAGGER = 10.0
 # m of an edge the CoG has driven before a change is begun there: SUMO inserts departing
 # cars at the start of a lane (departPos base, at up to the lane's speed), and neither its
@@ -480,8 +483,8 @@ class LanePlan:
             if start < HOLD_MIN or end - (begin + start - HOLD_MARGIN) < (
                     MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN):
                 continue
-            if lanes[1] < lanes[0]:  # towards lane 0: SWAP_STAGGER earlier, if there is room
-                start = max(start - SWAP_STAGGER, _earliest_start(start))
+            if lanes[1] < lanes[0]:  # to the right: SWAP_STAGGER earlier
+                start = max(start - SWAP_STAGGER, HOLD_MIN)
             found.append(PlannedChange(k, *lanes, begin + start - HOLD_MARGIN))
         return found
 
@@ -510,14 +513,6 @@ class LanePlan:
             self._k = self.route.index(edge, self._k)
             return self._k
         return None
-
-
-def _earliest_start(start: float) -> float:
-    """How early [m from the edge's start] SWAP_STAGGER may move the start of a fixed move
-    that begins ``start`` m into its edge: HOLD_MIN, but not into the first START_MARGIN m
-    where its wait was beyond them (a wait within them lets the change begin there, where
-    SUMO inserts cars unseen by a body over the line)."""
-    return HOLD_MIN if start - HOLD_MARGIN < START_MARGIN else START_MARGIN + HOLD_MARGIN
 
 
 def _stretches(path: ReferencePath, route: list[str],

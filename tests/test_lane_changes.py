@@ -363,22 +363,6 @@ def test_the_lane_plan_and_the_tactical_changes_agree_on_which_edges_are_long_en
         assert waits == (length >= CHANGE_ROOM - 1e-9), length
 
 
-def test_the_swap_stagger_keeps_the_wait_out_of_the_insertion_zone_where_it_was():
-    """A change towards lane 0 waits up to SWAP_STAGGER earlier (``_earliest_start``): never
-    before HOLD_MIN, never into the first START_MARGIN m of the edge where the unstaggered
-    wait lay beyond them, and the full stagger on edges with room for it."""
-    from sumo_lpv.lane_change import START_MARGIN, SWAP_STAGGER, _earliest_start
-
-    for length in np.arange(CHANGE_ROOM, 200.0, 0.25):
-        start = _change_span(length)[0]
-        staggered = max(start - SWAP_STAGGER, _earliest_start(start))
-        assert HOLD_MIN <= staggered <= start
-        if start - HOLD_MARGIN >= START_MARGIN:
-            assert staggered - HOLD_MARGIN >= START_MARGIN - 1e-9, length
-        if start - SWAP_STAGGER - HOLD_MARGIN >= START_MARGIN:
-            assert staggered == start - SWAP_STAGGER, length
-
-
 def test_before_a_full_continuation_a_lane_needing_a_change_back_after_the_short_dwell():
     free_road = Own(8.0, 13.89, math.inf, 0.0, math.inf, 2.5, edge_left=200.0)  # not slow
     through = {0: 0.0, 1: 1.0}
