@@ -55,6 +55,29 @@ def test_the_nearest_point_on_a_polyline_is_the_one_shapely_finds():
         assert distance == pytest.approx(shapely.distance(points, line), abs=1e-9)
 
 
+def test_a_crossing_foe_s_side_of_the_area_spans_the_ego_s_body(tmp_path):
+    """Straight over the crossroads (W -> E), the minor road's straight link S -> N crosses
+    the path at right angles: its side of the area spans the ego's width (its body edges
+    beside the path), not the point where the centre lines cross. By that point alone, a
+    foe standing 0.9 m before it, its front inside the ego's corridor, counted as one that
+    stops before the area (penetration study, share 1.0, density 120, seed 1, g2_2)."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.junctions import crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.crossroads(tmp_path))
+    path = reference_path(net, ["WC", "CE"], VehicleParams(), PlannerConfig())
+    width = 1.8
+    (crossing,) = crossings(net, path, width)
+    (across,) = [c for c in crossing.conflicts
+                 if any(w.lane == "SC_0" and w.then == ("CN",) for w in c.watches)]
+    assert across.foe_length == pytest.approx(width, abs=0.1)
+
+
 GO_PROFILE = GoProfile(accel=2.0, slow_accel=1.0, cap=8.0)
 STANDING = Ego(front=0.0, speed=0.0, length=4.6, min_gap=2.5, emergency_decel=6.0)
 LANE_SPEED = 13.89  # m/s

@@ -14,7 +14,11 @@ routes and signal states are read, which every vehicle has, remote-controlled or
 
 A conflict area is the stretch of the ego's path whose points come within half the ego's
 width plus half the foe lane's width of the foe link's internal lanes; the foe's side of it
-is the stretch of its internal lanes nearest to those points. Foes are watched on the foe
+is the stretch of its internal lanes nearest to those points and to the ego's body edges
+beside them (by the points alone, the foe's side was where the two centre lines cross: a foe
+standing 0.9 m before that, its front inside the ego's corridor, counted as one that stops
+before the area, and fleet cars drove into it one after another: penetration study, share
+1.0, density 120, seed 1, g2_2 at 487-501 s). Foes are watched on the foe
 link's internal lanes, its incoming lane and the lanes feeding that one, each counted only
 when its route takes it over that link, and, where the foe link leads onto the edge the ego
 leaves the junction on, on its lane there until their rear has left the area.
@@ -127,11 +131,13 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     ego = links.by_via.get(via)
     if ego is None or not links.has_foes:
         return None
-    points = (path.path.x[k:j], path.path.y[k:j])
+    x, y, heading = path.path.x[k:j], path.path.y[k:j], path.path.heading[k:j]
+    half_x, half_y = -0.5 * ego_width * np.sin(heading), 0.5 * ego_width * np.cos(heading)
+    body = ((x, y), (x + half_x, y + half_y), (x - half_x, y - half_y))
     s = path.path.s[k:j]
     conflicts = []
     for foe, yields in links.foes_of(ego):
-        conflict = _conflict(links.side(net, foe), yields, points, s, ego_width,
+        conflict = _conflict(links.side(net, foe), yields, body, s, ego_width,
                              labels[j][0])
         if conflict is not None:
             conflicts.append(conflict)
@@ -267,16 +273,19 @@ def _links(net, node) -> _JunctionLinks:
     return found
 
 
-def _conflict(foe: _FoeSide, foe_yields: bool, points: tuple[np.ndarray, np.ndarray],
+def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.ndarray], ...],
               s: np.ndarray, ego_width: float, out_edge: str) -> Conflict | None:
-    """The foe link's area on the path points ``points`` (x, y [m]; arc lengths ``s``,
-    m), if they come near it; ``out_edge``: the edge the path leaves the junction on."""
-    along, distance = nearest_on_polyline(*points, *foe.link.line)
+    """The foe link's area on the path, if it comes near it: ``body``, the path's points
+    (x, y [m]; arc lengths ``s``, m) and its body's edges beside them (module doc);
+    ``out_edge``: the edge the path leaves the junction on."""
+    (x, y), *edges = body
+    along, distance = nearest_on_polyline(x, y, *foe.link.line)
     near = distance < 0.5 * (ego_width + foe.link.width)
     if not near.any():
         return None
-    along = along[near]
-    foe_enter, foe_exit = float(along.min()), float(along.max())
+    reach = np.concatenate([along[near]] + [
+        nearest_on_polyline(ex[near], ey[near], *foe.link.line)[0] for ex, ey in edges])
+    foe_enter, foe_exit = float(reach.min()), float(reach.max())
     watches = [Watch(lane, foe_enter - end, (), None)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
