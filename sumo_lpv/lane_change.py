@@ -127,8 +127,8 @@ HOLD_MIN = 4.0
 HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
 # m: a change to the right waits this much earlier than one to the left on the same edge
 # (as far as HOLD_MIN allows), so that two cars swapping lanes do not wait alongside, each in
-# the other's gap: a car's length (5 m) and a gap beyond the planner's follower window
-# (FOLLOWER_WINDOW at 1 m/s over SUMO's 2.5 m minimum gap, 1 m to spare). Waiting at the
+# the other's gap: a car's length (5 m) and a gap beyond the one a standing follower needs
+# (SUMO's 2.5 m minimum gap, 2.5 m to spare). Waiting at the
 # same place, two fleet cars stood side by side on R4e3 for 300 s (penetration study, share
 # 1.0, density 40, seed 4); staggered, the left-changer changes ahead of the other, which
 # changes behind it. The price, not yet measured: on edges under about 102 m the wait moves

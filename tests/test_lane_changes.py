@@ -227,6 +227,44 @@ def test_a_follower_may_make_the_car_drop_back_only_while_it_would_stop_in_its_l
     assert stops(113.0, 0.0, side=0)
 
 
+@pytest.mark.parametrize(("behind", "speed", "counts"), [
+    (-2.0, 0.0, True),  # alongside: always dropped behind
+    (1.5, 0.0, True),  # standing within its minimum gap (2.5 m) of the rear
+    (3.0, 0.0, False),  # standing beyond it: the change may be made in front of it
+    (5.0, 3.0, True),  # 3 m/s within its minimum gap and FOLLOWER_WINDOW s at its speed
+    (9.0, 3.0, False),  # ... beyond them
+])
+def test_a_follower_on_the_target_lane_counts_within_its_gap_and_window_only(
+        nets, behind, speed, counts):
+    """A car on AB_1 whose front is ``behind`` m behind the rear of "me" on AB_0 (it
+    changing left, while it could still stop in its lane) is dropped behind (a negative
+    side gap) within its minimum gap plus FOLLOWER_WINDOW s at its speed only. With that
+    window at 1 m/s at least, a car standing 3 m behind counted, and two fleet cars
+    swapping lanes each stood for the other (penetration study, share 1.0, density 120,
+    seed 2, R4e0)."""
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
+                   "--no-warnings"])
+    try:
+        v = backend.api.vehicle
+        backend.api.route.add("r", ["AB"])
+        v.add("me", "r", departLane="0", departPos="60", departSpeed="0")
+        pos = 60.0 - v.getLength("me") - behind  # m, the follower's front
+        v.add("other", "r", departLane="1", departPos=str(pos), departSpeed=str(speed))
+        for vid, target in (("me", 0.0), ("other", speed)):
+            v.setLaneChangeMode(vid, 0)
+            v.setSpeedMode(vid, 0)
+            v.setSpeed(vid, target)
+        backend.step()
+        assert v.getLanePosition("other") == pytest.approx(pos, abs=1e-6)  # as inserted
+        side_gap = backend.surroundings("me", 100.0, change_side=1, followers=True).side_gap
+        assert (side_gap < 0.0) is counts
+        if counts:
+            assert side_gap == pytest.approx(-(behind + 2 * v.getLength("me")), abs=1e-6)
+    finally:
+        backend.close()
+
+
 def test_a_car_ahead_with_its_body_over_the_line_into_the_lane_is_a_leader(nets):
     """SUMO has a car on one lane only: one standing on AB_1 with its body 0.3 m over the
     line into AB_0 is the leader of a car on AB_0 behind it (the gap from bumper to

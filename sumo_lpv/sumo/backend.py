@@ -516,13 +516,19 @@ class ApiBackend:
                                 followers: bool) -> tuple[float, float]:
         """(gap, speed) of the vehicle to stay behind on the lane changed to.
 
-        Leaders there count with their gap; a follower there that is close (within
-        FOLLOWER_WINDOW) and not slower counts as a leader with a negative gap, so that the
-        ego drops behind it before it changes lane: one alongside always, one behind with
-        ``followers`` only (the ego asks for those only while it can still stop with its
-        body in its lane: ``ego.EgoDriver._stops_in_lane``; not braked for, one alongside
-        on the far lane of a two-lane move was driven into: penetration study, share 1.0,
-        density 120, seed 2, C2n3 at 226.4 s, on the code before).
+        Leaders there count with their gap; a follower there that is not slower counts as
+        a leader with a negative gap, so that the ego drops behind it before it changes
+        lane: one alongside always, one behind with ``followers`` only (the ego asks for
+        those only while it can still stop with its body in its lane:
+        ``ego.EgoDriver._stops_in_lane``; not braked for, one alongside on the far lane of
+        a two-lane move was driven into: penetration study, share 1.0, density 120, seed 2,
+        C2n3 at 226.4 s, on the code before) and only while its front is within its minimum
+        gap plus FOLLOWER_WINDOW s at its speed behind the ego's rear, as
+        ``lane_change.gaps_allow`` (stricter) lets the change begin. With that window at
+        1 m/s at least, a car standing 2.7 m behind counted, though the change had begun in
+        front of it: two fleet cars swapping lanes on R4e0 each stood for the other's lane,
+        the third behind one of them for it, until the run ended stuck (penetration study,
+        share 1.0, density 120, seed 2, from 108 s).
         """
         v = self.api.vehicle
         own_speed = float(v.getSpeed(vehicle_id))
@@ -535,7 +541,7 @@ class ApiBackend:
         for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
             gap = float(dist) + float(v.getMinGap(other))  # m, its front to the rear
-            if ((followers or gap <= 0.0) and dist < max(speed, 1.0) * FOLLOWER_WINDOW
+            if ((gap <= 0.0 or (followers and dist < speed * FOLLOWER_WINDOW))
                     and speed >= own_speed - 1.0):
                 candidates.append((gap_behind_follower(gap, own_length,
                                                        float(v.getLength(other))), speed))
