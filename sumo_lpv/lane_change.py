@@ -83,6 +83,8 @@ import numpy as np
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import FOLLOWER_WINDOW, LaneVehicle, NeighbourLane
 from sumo_lpv.sumo.network import (
+    HOLD_MIN,
+    SWAP_STAGGER,
     Centerline,
     choose_lanes,
     is_turnaround,
@@ -119,25 +121,7 @@ BLEND_SPACING = 0.5  # m between the points of the blend
 # m at the start of a lane's continuation behind a standing queue, below which it is full:
 # the ego (3 m), its standing gap (2.5 m) and SWING_OUT_ROOM (12.25 m), 2 m to spare
 FULL_ROOM = 20.0
-# m of the edge before the start of a planned change's fixed move: the waiting car's rear (up
-# to HOLD_MIN - HOLD_MARGIN behind its CoG) is off the junction; on shorter stretches the
-# fixed move is kept (on the edges under ``network.CHANGE_ROOM``, as the lane plan's cost
-# assumes: a test holds the two together)
-HOLD_MIN = 4.0
-HOLD_MARGIN = 1.0  # m before that start where the CoG waits at the latest
-# m: a change to the right waits this much earlier than one to the left on the same edge
-# (as far as HOLD_MIN allows), so that two cars swapping lanes do not wait alongside, each in
-# the other's gap: a car's length (5 m) and a gap beyond the one a standing follower needs
-# (SUMO's 2.5 m minimum gap, 2.5 m to spare). Waiting at the
-# same place, two fleet cars stood side by side on R4e3 for 300 s (penetration study, share
-# 1.0, density 40, seed 4); staggered, the left-changer changes ahead of the other, which
-# changes behind it. The price, not yet measured: on edges under about 102 m the wait moves
-# into the first START_MARGIN m, which lets such a change begin there. Kept out of them
-# instead, the wait lay just past START_MARGIN, too near to change at speed: the default
-# barcelona_grid run braked to 1 m/s on R1w0 for it, missed a green and did not finish in
-# its 1500 s (and where the wait lay at START_MARGIN exactly, the car stood a little short
-# of it, held back by START_MARGIN, for good)
-SWAP_STAGGER = 10.0
+HOLD_MARGIN = 1.0  # m before the start of the fixed move where the CoG waits at the latest
 # m of an edge the CoG has driven before a change is begun there: SUMO inserts departing
 # cars at the start of a lane (departPos base, at up to the lane's speed), and neither its
 # insertion nor the car inserted sees a car whose body is already over the line into that

@@ -261,13 +261,14 @@ def crossroads_behind_a_junction(folder: Path) -> Path:
                        "--no-turnarounds", "true")
 
 
-def swap_lanes(folder: Path) -> Path:
-    """Two-lane roads A->B->C (250 m, 150 m); at C a one-lane road left to D (from lane 1
-    only) and one right to F (from lane 0 only), 150 m each; apart from them a one-lane
-    road G->H (1500 m) for an ego out of the way."""
+def swap_lanes(folder: Path, length: float = 150.0) -> Path:
+    """Two-lane roads A->B->C (250 m, ``length`` m); at C a one-lane road left to D (from
+    lane 1 only) and one right to F (from lane 0 only), 150 m each; apart from them a
+    one-lane road G->H (1500 m) for an ego out of the way."""
+    c = 250 + length
     nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
-                      (("A", 0, 0), ("B", 250, 0), ("C", 400, 0), ("D", 400, 150),
-                       ("F", 400, -150), ("G", 0, 500), ("H", 1500, 500)))
+                      (("A", 0, 0), ("B", 250, 0), ("C", c, 0), ("D", c, 150),
+                       ("F", c, -150), ("G", 0, 500), ("H", 1500, 500)))
     edges = ('<edge id="AB" from="A" to="B" numLanes="2" speed="13.89"/>\n'
              '<edge id="BC" from="B" to="C" numLanes="2" speed="13.89"/>\n'
              '<edge id="CD" from="C" to="D" numLanes="1" speed="13.89"/>\n'

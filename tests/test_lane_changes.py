@@ -19,7 +19,6 @@ from sumo_lpv.lane_change import (
     EDGE_MARGIN,
     FULL_ROOM,
     HOLD_MARGIN,
-    HOLD_MIN,
     MIN_CHANGE_LENGTH,
     SAME_PLAN,
     SWING_OUT_ROOM,
@@ -42,6 +41,8 @@ from sumo_lpv.sumo.backend import (
 )
 from sumo_lpv.sumo.network import (
     CHANGE_ROOM,
+    HOLD_MIN,
+    SWAP_STAGGER,
     Centerline,
     _change_span,
     choose_lanes,
@@ -393,12 +394,20 @@ def test_the_lane_plan_and_the_tactical_changes_agree_on_which_edges_are_long_en
     """``network.CHANGE_ROOM`` (the plan's poor-change cost) and ``LanePlan``'s rule for a
     planned change made on gaps (HOLD_MIN before the fixed move, a change's length after
     its wait) pick the same edges: an edge they disagree on would get its change where the
-    plan did not mean it to be."""
+    plan did not mean it to be. Also for a change to the left, whose fixed move begins
+    later on edges under 68 m, SWAP_STAGGER after where the right-changer waits, and ends
+    where the centred one does."""
     for length in np.arange(10.0, 150.0, 0.25):
-        start = _change_span(length)[0]
-        waits = (start >= HOLD_MIN and length - (start - HOLD_MARGIN)
-                 >= MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN)
-        assert waits == (length >= CHANGE_ROOM - 1e-9), length
+        for leftward in (False, True):
+            start = _change_span(length, leftward)[0]
+            waits = (start >= HOLD_MIN and length - (start - HOLD_MARGIN)
+                     >= MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN)
+            assert waits == (length >= CHANGE_ROOM - 1e-9), (length, leftward)
+        if length >= CHANGE_ROOM:
+            (right, change), (left, left_change) = (_change_span(length),
+                                                    _change_span(length, True))
+            assert left - max(right - SWAP_STAGGER, HOLD_MIN) >= SWAP_STAGGER - 1e-9
+            assert left + left_change == pytest.approx(right + change)
 
 
 def test_before_a_full_continuation_a_lane_needing_a_change_back_after_the_short_dwell():
@@ -650,20 +659,23 @@ def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_firs
     assert plan.wait_at(path, past, 100.0, "BC", 0) == math.inf
 
 
-def test_two_cars_swapping_lanes_wait_apart_and_both_change(tmp_path):
+@pytest.mark.parametrize("length", [150.0, 52.0])
+def test_two_cars_swapping_lanes_wait_apart_and_both_change(tmp_path, length):
     """On swap_lanes two fleet cars enter side by side, one on each lane, each to turn
     from the other's lane at C: their plans change lane on BC, the right-changer waits
-    SWAP_STAGGER before the left-changer. Waiting at the same place (main before), each
-    stood in the other's gap until the end of the run; now the left-changer changes ahead,
-    the other behind it, and both make their turns without a collision."""
+    SWAP_STAGGER before the left-changer. Waiting at the same place, each stood in the
+    other's gap until the end of the run; now the left-changer changes ahead, the other
+    behind it, and both make their turns without a collision. Also on a BC of 52 m, where
+    the right-changer's wait cannot come earlier and the left-changer's comes later (with
+    only the former, they stood 2 m apart to the end)."""
     import sumo_networks
 
     from sumo_lpv.config import PlannerConfig
     from sumo_lpv.ego import path_shaping, reference_path
-    from sumo_lpv.lane_change import SWAP_STAGGER, LanePlan
+    from sumo_lpv.lane_change import LanePlan
     from sumo_lpv.vehicle import VehicleParams
 
-    net_file = sumo_networks.swap_lanes(tmp_path / "net")
+    net_file = sumo_networks.swap_lanes(tmp_path / "net", length)
     net = read_net(net_file)
     params, planner = VehicleParams(), PlannerConfig()
     waits = {}

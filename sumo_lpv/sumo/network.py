@@ -43,6 +43,29 @@ POOR_CHANGE_COST = 0.05
 # rule for a change made on gaps (HOLD_MIN of edge before the fixed move starts at a tenth
 # of an edge under 50 m, ``_change_span``): a test holds the two together
 CHANGE_ROOM = 40.0
+# m of the edge before the start of a planned change's fixed move: the car waiting for its
+# gap (``lane_change.LanePlan``, its CoG HOLD_MARGIN before that start) has its rear off
+# the junction; on shorter stretches the fixed move is kept (on the edges under
+# CHANGE_ROOM, as the lane plan's cost assumes: a test holds the two together)
+HOLD_MIN = 4.0
+# m: a change to the right waits this much earlier than one to the left on the same edge,
+# so that two cars swapping lanes do not wait alongside, each in the other's gap: a car's
+# length (5 m) and a gap beyond the one a standing follower needs (SUMO's 2.5 m minimum
+# gap, 2.5 m to spare). Waiting at the same place, two fleet cars stood side by side on
+# R4e3 for 300 s (penetration study, share 1.0, density 40, seed 4); staggered, the
+# left-changer changes ahead of the other, which changes behind it. The right-changer's
+# wait comes earlier (``lane_change.LanePlan``), as far as HOLD_MIN allows; on edges under
+# 68 m, where that is not far enough, the left-changer's fixed move begins later
+# (``_change_span``): with only the right-changer's wait moved, on the 52 m Dne6 the two
+# stood 1.7 m apart, the queue behind them back through d7, until the run ended stuck
+# (penetration study, share 1.0, density 120, seeds 4 and 5). The price, not yet measured:
+# on edges under about 102 m the right-changer's wait moves into the first
+# ``lane_change.START_MARGIN`` m, which lets such a change begin there. Kept out of them
+# instead, the wait lay just past START_MARGIN, too near to change at speed: the default
+# barcelona_grid run braked to 1 m/s on R1w0 for it, missed a green and did not finish in
+# its 1500 s (and where the wait lay at START_MARGIN exactly, the car stood a little short
+# of it, held back by START_MARGIN, for good)
+SWAP_STAGGER = 10.0
 STANDING_GAP = 2.5  # m between standing cars (SUMO's default minGap)
 DEFAULT_VCLASS = "passenger"  # SUMO's vehicle class of the ego unless the scenario says
 ROOM_REACH = 4.0  # m: the road's width beside the centre-line is looked for this far
@@ -365,29 +388,37 @@ def _resample(shape: Sequence[tuple[float, float]] | np.ndarray,
     return np.column_stack([np.interp(t, s, pts[:, 0]), np.interp(t, s, pts[:, 1])])
 
 
-def _change_span(length: float) -> tuple[float, float]:
+def _change_span(length: float, leftward: bool = False) -> tuple[float, float]:
     """(start from the edge's start, length) [m] of the centre-line's lane change on an edge
-    whose lanes are ``length`` m long: up to LANE_CHANGE_LENGTH, centred on the edge."""
+    whose lanes are ``length`` m long: up to LANE_CHANGE_LENGTH, centred on the edge; a
+    change one lane to the left (``leftward``) on an edge of at least CHANGE_ROOM begins
+    no earlier than HOLD_MIN + SWAP_STAGGER, and ends where the centred one would."""
     change = min(LANE_CHANGE_LENGTH, 0.8 * length)
-    return 0.5 * (length - change), change
+    start = 0.5 * (length - change)
+    if leftward and length >= CHANGE_ROOM and start < HOLD_MIN + SWAP_STAGGER:
+        change -= HOLD_MIN + SWAP_STAGGER - start
+        start = HOLD_MIN + SWAP_STAGGER
+    return start, change
 
 
 def planned_change_start(net, edge: str, lanes: tuple[int, int]) -> float:
     """Where [m from the start of ``edge``] the centre-line's change between its ``lanes``
     (entry, exit) begins (``_lane_change``)."""
     shapes = [np.asarray(net.getEdge(edge).getLane(i).getShape(), dtype=float) for i in lanes]
-    return _change_span(min(float(np.hypot(*np.diff(s, axis=0).T).sum()) for s in shapes))[0]
+    return _change_span(min(float(np.hypot(*np.diff(s, axis=0).T).sum()) for s in shapes),
+                        lanes[1] == lanes[0] + 1)[0]
 
 
-def _lane_change(from_shape, to_shape, spacing: float) -> np.ndarray:
-    """Points along an edge moving from one lane to a parallel one (cosine blend)."""
+def _lane_change(from_shape, to_shape, spacing: float, leftward: bool = False) -> np.ndarray:
+    """Points along an edge moving from one lane to a parallel one (cosine blend;
+    ``leftward``: one lane to the left, ``_change_span``)."""
     a = _resample(from_shape, spacing)
     b = _resample(to_shape, spacing)
     n = min(len(a), len(b))
     a, b = _resample(a, spacing * (len(a) - 1) / max(n - 1, 1))[:n], b[:n]
     a = a[:n]
     length = spacing * (n - 1)
-    start, change = _change_span(length)
+    start, change = _change_span(length, leftward)
     s = np.linspace(0.0, length, n)
     w = np.clip((s - start) / max(change, 1e-9), 0.0, 1.0)
     w = 0.5 - 0.5 * np.cos(np.pi * w)
@@ -460,7 +491,8 @@ def route_centerline(net, edges: list[str], vclass: str = DEFAULT_VCLASS,
         if entry == exit_lane:
             pts = _resample(lane_in.getShape(), spacing)
         else:
-            pts = _lane_change(lane_in.getShape(), lane_out.getShape(), spacing)
+            pts = _lane_change(lane_in.getShape(), lane_out.getShape(), spacing,
+                               exit_lane == entry + 1)
         turn = k + 1 < len(edges) and is_turnaround(net, edge_id, edges[k + 1], vclass)
         radius = 0.0
         if turn:
