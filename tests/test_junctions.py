@@ -204,6 +204,24 @@ def test_a_left_turner_leaves_its_internal_stop_only_once_the_oncoming_car_has_p
     assert decide(at_stop, wide, GO_PROFILE).stop_at == math.inf  # once it has passed
 
 
+def test_at_an_internal_stop_an_area_begun_before_it_still_counts_until_left():
+    """Waiting at its internal stop inside the area of a link that yields to it (begun
+    1 m before the stop), the ego does not set off while a foe stands in that area; once
+    the foe has left, or with the ego's rear past the area, it goes."""
+    standing_inside = foe(-3.0, 0.0, must_yield=True)
+    approach = Approach(entry=5.0, exit=30.0,
+                        areas=(Area(20.0, 26.0, (standing_inside,)),), stops=(21.5,),
+                        priority=(False,))
+    spot = waiting_spots(approach)[1]
+    assert spot == 21.0
+    at_stop = STANDING._replace(front=spot)
+    assert decide(at_stop, approach, GO_PROFILE) == (spot, WAIT_INSIDE)
+    left = approach._replace(areas=(approach.areas[0]._replace(foes=()),))
+    assert decide(at_stop, left, GO_PROFILE).stop_at == math.inf
+    past = STANDING._replace(front=26.0 + STANDING.length + 0.1)
+    assert decide(past, approach, GO_PROFILE).stop_at == math.inf
+
+
 def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():
     approach = Approach(entry=20.0, exit=40.0, areas=(Area(21.0, 30.0, (foe(5.0, 10.0),)),))
     fast_and_close = STANDING._replace(front=15.0, speed=12.0)  # 5 m to go: cannot stop

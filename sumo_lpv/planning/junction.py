@@ -39,8 +39,15 @@ barcelona_grid's left turns), the ego set off while an oncoming car was still co
 logged a crossing with both cars in the conflict area (a "collision", TTC 0), or a PET of
 0.05-0.6 s, at the internal junction (density 80, seeds 2-10), where SUMO's own
 left-turners leave with a PET of 1.2-1.9 s. The ego may pass a
-waiting place only when every area up to the next waiting place is free; once it cannot
-stop before a waiting place (``emergency_decel``) it is committed to the areas behind it.
+waiting place only when every area up to the next waiting place is free, and every area
+begun before it that it has not left (a yielding link's, which it may stand in: a foe
+standing there is still in its way); once it cannot stop before a waiting place
+(``emergency_decel``) it is committed to the areas behind it. Only areas begun from the
+place on were asked at an internal stop before: a fleet car waiting at d11's (barcelona_grid,
+left from Dne9), its front 0.2 m into the area of the opposite left turn, which yields to
+it, set off as its light turned green into a car of that turn standing in the area at the
+tail of a queue (penetration study, share 1.0, density 120, seed 1, 311.9 s); 21 left turns
+of barcelona_grid wait 0.2-5.2 m inside such an area (R4e4 -> Dne8 at d9: 5.2 m).
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
 less than its length and minimum gap behind the junction's exit.
 
@@ -245,7 +252,7 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
     spots = waiting_spots(approach)
     for k, spot in enumerate(spots):
         end = spots[k + 1] if k + 1 < len(spots) else math.inf
-        stretch = [a for a in approach.areas if spot <= a.enter < end
+        stretch = [a for a in approach.areas if a.enter < end and a.exit > spot
                    and a.exit + ego.length > ego.front]
         if not can_stop(ego, spot):
             continue  # committed: it crosses what lies before the next spot
