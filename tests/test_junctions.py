@@ -423,3 +423,48 @@ def test_foes_onto_the_egos_edge_are_watched_there_until_their_rear_leaves(tmp_p
             last = next(w for w in reversed(conflict.watches) if w.lane.startswith(":"))
             assert out[0].offset + length == pytest.approx(last.offset, abs=1e-9)
     assert any(merging) and not all(merging)
+
+
+def test_a_foe_in_the_junction_with_no_waiting_place_left_before_the_area_does_not_yield(
+        tmp_path):
+    """Going straight W->E on the major road of crossroads: a minor-road car inside the
+    junction on a link without an internal stop before the area (N->S straight) is
+    committed, and counts as a foe that does not yield although the junction's bits say its
+    link does; a left-turner on its first internal lane, which ends at its internal stop
+    before the area (E->S), still yields by the bits. Trusted by the bits, a fleet car
+    crawling across g2_2 in a queue was driven into (barcelona_grid, density 120)."""
+    from types import SimpleNamespace
+
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.backend import LaneVehicle
+    from sumo_lpv.sumo.junctions import JunctionObserver, crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.crossroads(tmp_path))
+    links = {c.getViaLaneID(): c for c in net.getNode("C").getConnections()}
+    path = reference_path(net, ["WC", "CE"], VehicleParams(), PlannerConfig())
+    (crossing,) = crossings(net, path, 1.6)
+    by_foe = {(links[c.watches[0].lane].getFrom().getID(),
+               links[c.watches[0].lane].getTo().getID()): c for c in crossing.conflicts}
+    straight, left = by_foe[("NC", "CS")], by_foe[("EC", "CS")]
+    assert straight.foe_yields and left.foe_yields  # by the bits, both yield to the ego
+    (inside,) = [w for w in straight.watches if w.lane.startswith(":")]
+    first, second = [w for w in left.watches if w.lane.startswith(":")]
+    assert inside.committed and second.committed and not first.committed
+
+    def must_yield(conflict, lane: str) -> bool:
+        """must_yield of a car creeping at 0.5 m/s 1 m before the end of ``lane``."""
+        car = LaneVehicle("foe", 1.0, 0.5, 0.0, 5.0, 1.8, ("CS",))
+        backend = SimpleNamespace(may_hold_vehicles=lambda lanes: True,
+                                  lane_vehicles=lambda lane_id: [car] if lane_id == lane
+                                  else [], link_state=lambda *signal: "")
+        (found,) = JunctionObserver(backend, "ego")._foes(conflict, "")
+        return found.must_yield
+
+    assert not must_yield(straight, inside.lane)
+    assert must_yield(left, first.lane)
+    assert must_yield(straight, "NC_0")  # before its line, the bits

@@ -48,12 +48,16 @@ class Watch(NamedTuple):
     """A lane where foes of one area come from: ``offset`` m from the lane's end to the
     foe's side of the area, the edges its route must take next (none: any), and ``to_line``
     m from the lane's end to the foe link's stop line (None: past it, on the link's internal
-    lanes or the lane it leads to, where the link's light no longer stops a car)."""
+    lanes or the lane it leads to, where the link's light no longer stops a car), and
+    whether a car there has no waiting place left before the area (``committed``: on an
+    internal lane that the area begins on or before, or on the lane the link leads to; not
+    on one that ends at an internal stop before the area, as a left turn's first)."""
 
     lane: str
     offset: float
     then: tuple[str, ...]
     to_line: float | None = 0.0
+    committed: bool = False
 
 
 class Conflict(NamedTuple):
@@ -286,7 +290,8 @@ def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.
     reach = np.concatenate([along[near]] + [
         nearest_on_polyline(ex[near], ey[near], *foe.link.line)[0] for ex, ey in edges])
     foe_enter, foe_exit = float(reach.min()), float(reach.max())
-    watches = [Watch(lane, foe_enter - end, (), None)
+    last = foe.link.lanes[-1]
+    watches = [Watch(lane, foe_enter - end, (), None, lane == last or end > foe_enter)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
@@ -296,7 +301,7 @@ def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.
         # fleet car turning right at d13 of barcelona_grid, swung wide by 1.9 m, hit the
         # rear of one that had come straight on and stood at the start of the lane beside)
         watches.append(Watch(foe.outgoing, foe_enter - foe.link.drawn_ends[-1]
-                             - foe.outgoing_length, (), None))
+                             - foe.outgoing_length, (), None, True))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
                     tuple(watches), foe.lane_speed, foe.signal, foe_yields,
                     frozenset(watch.lane for watch in watches))
@@ -413,14 +418,20 @@ class JunctionObserver:
         yields = foe_must_yield(conflict, ego_state, foe_state)
         signal = stopped_by_light(foe_state)
         # past its stop line a car is not stopped by its light (by the response bits alone
-        # it may still yield: a left-turner at its internal stop); before it, its light
-        # stops it at the line, not at the area (see ``planning.junction.will_stop``)
+        # it may still yield: a left-turner at its internal stop), and once no waiting place
+        # is left before the area (``Watch.committed``) it does not yield at all: SUMO's
+        # drivers clear a junction they are in, and a fleet car crawling on in a queue
+        # across g2_2, trusted by the bits to stop, was driven into by one that had set off
+        # on its green (penetration study, share 1.0, density 120, seed 4, 326.9 s and
+        # 417.5 s); before its line, its light stops it at the line, not at the area (see
+        # ``planning.junction.will_stop``)
         past_line = foe_must_yield(conflict, ego_state, "")
         foes = []
         for watch, car in near:
             to_enter = car.to_lane_end + watch.offset
             if watch.to_line is None:
-                must_yield, for_signal, to_stop = past_line, False, None
+                must_yield = past_line and not watch.committed
+                for_signal, to_stop = False, None
             else:
                 must_yield, for_signal = yields, signal
                 to_stop = car.to_lane_end + watch.to_line
