@@ -309,6 +309,58 @@ def test_a_car_ahead_with_its_body_over_the_line_into_the_lane_is_a_leader(nets)
         backend.close()
 
 
+def test_from_inside_a_junction_a_car_beyond_it_with_its_body_over_the_line_is_a_leader(
+        tmp_path):
+    """On swap_lanes, "me" in the junction B from AB_0 to BC_0 and a car standing at the
+    start of BC_1 with its body 0.3 m over the line into BC_0: it is the leader (the gap
+    from the front bumper to its rear), not when it stands in its lane's centre (from
+    inside a junction, getNeighbors finds no car beside)."""
+    import math
+
+    import sumo_networks
+
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(sumo_networks.swap_lanes(tmp_path / "net")), "--step-length",
+                   "0.1", "--no-step-log", "--no-warnings"])
+    try:
+        v, lane = backend.api.vehicle, backend.api.lane
+        backend.api.route.add("r", ["AB", "BC"])
+        backend.api.route.add("rc", ["BC"])
+        v.add("across", "rc", departLane="1", departPos="15", departSpeed="0")
+        v.add("me", "r", departLane="0", departPos=str(lane.getLength("AB_0") - 3.0),
+              departSpeed="4")
+        for vid, speed in (("across", 0.0), ("me", 4.0)):
+            v.setLaneChangeMode(vid, 0)
+            v.setSpeedMode(vid, 0)
+            v.setSpeed(vid, speed)
+        backend.step()
+        (x0, y0), (x1, y1) = lane.getShape("BC_1")[:2]
+        heading = math.atan2(y1 - y0, x1 - x0)
+        fx, fy = v.getPosition("across")
+        width = v.getWidth("across")
+        over = 0.5 * lane.getWidth("BC_1") - 0.5 * width + 0.3  # m right of the centre
+        (ax, ay), (bx, by) = lane.getShape("AB_0")[-2:]
+        ab = math.hypot(bx - ax, by - ay)
+        before_b = (bx - 2.0 * (bx - ax) / ab, by - 2.0 * (by - ay) / ab)  # 2 m before B
+        for offset, leader in ((-over, "across"), (0.0, "")):
+            v.moveToXY("across", "BC", 1, fx - offset * math.sin(heading),
+                       fy + offset * math.cos(heading), v.getAngle("across"), 2)
+            v.moveToXY("me", "AB", 0, *before_b, v.getAngle("me"), 1)
+            for _ in range(30):
+                backend.step()
+                if v.getLaneID("me").startswith(":"):
+                    break
+            assert v.getLaneID("me").startswith(":") and v.getLaneID("across") == "BC_1"
+            sur = backend.surroundings("me", 100.0)
+            assert sur.leader_id == leader
+            if leader:
+                to_bc = lane.getLength(v.getLaneID("me")) - v.getLanePosition("me")
+                rear = v.getLanePosition("across") - v.getLength("across")
+                assert sur.leader_gap == pytest.approx(to_bc + rear, abs=0.1)
+    finally:
+        backend.close()
+
+
 @pytest.mark.parametrize("through", [{0: 0.0}, {0: 0.0, 1: 1.0}])
 def test_never_to_a_lane_off_the_route_nor_one_needing_more_changes_past_a_moving_leader(
         through):

@@ -272,6 +272,9 @@ class ApiBackend:
         self._lane_lengths: dict[str, float] = {}  # m
         self._lane_widths: dict[str, float] = {}  # m
         self._lane_counts: dict[str, int] = {}  # per edge
+        # per internal lane: the normal lane it leads to and the metres of internal lanes
+        # after it on the way there (None: it leads nowhere)
+        self._after_junction: dict[str, tuple[str, float] | None] = {}
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -465,8 +468,10 @@ class ApiBackend:
         lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
-        if index >= 0 and not edge.startswith(":"):
-            intruding = self._intruding_leader(vehicle_id, edge, index, min(gap, look_ahead))
+        if index >= 0:
+            intruding = (self._intruding_beyond(vehicle_id, lane_id, min(gap, look_ahead))
+                         if edge.startswith(":") else
+                         self._intruding_leader(vehicle_id, edge, index, min(gap, look_ahead)))
             if intruding is not None:
                 leader_id, gap, leader_speed = intruding
         lateral_offset = float(v.getLateralLanePosition(vehicle_id))
@@ -504,6 +509,58 @@ class ApiBackend:
                 if over >= INTRUSION:
                     found, within = (other, gap, float(v.getSpeed(other))), gap
         return found
+
+    def _intruding_beyond(self, vehicle_id: str, lane_id: str,
+                          within: float) -> tuple[str, float, float] | None:
+        """From internal lane ``lane_id``: as ``_intruding_leader``, on the lanes beside the
+        lane it leads to out of the junction (getNeighbors finds none from inside a
+        junction). A fleet car stood at the start of Dne12 with its body 0.36 m over the
+        line into lane 1, and the ego, coming out of the junction onto lane 1, saw it only
+        there, 1.8 m ahead, and stopped hard (penetration study, share 1.0, density 120,
+        seed 1, 427.0 s)."""
+        if lane_id not in self._after_junction:
+            self._after_junction[lane_id] = self._lane_after(lane_id)
+        ahead = self._after_junction[lane_id]
+        if ahead is None:
+            return None
+        out, between = ahead
+        v = self.api.vehicle
+        to_out = (float(self.api.lane.getLength(lane_id)) - float(v.getLanePosition(vehicle_id))
+                  + between)  # m from the front bumper to the start of that lane
+        edge, _, index = out.rpartition("_")
+        count = self._lane_counts.get(edge)
+        if count is None:
+            count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
+        found = None
+        for side in (1, -1):
+            beside = int(index) + side
+            if not 0 <= beside < count:
+                continue
+            beside_id = f"{edge}_{beside}"
+            length = float(self.api.lane.getLength(beside_id))
+            for car in self.lane_vehicles(beside_id):
+                gap = to_out + length - car.to_lane_end - car.length
+                if not 0.0 < gap < within:
+                    continue
+                over = (-side * float(v.getLateralLanePosition(car.vehicle_id))
+                        + 0.5 * car.width - 0.5 * self._lane_width(beside_id))
+                if over >= INTRUSION:
+                    found, within = (car.vehicle_id, gap, car.speed), gap
+        return found
+
+    def _lane_after(self, lane_id: str) -> tuple[str, float] | None:
+        """The normal lane internal lane ``lane_id`` leads to, and the metres of the
+        internal lanes between (None: none within three)."""
+        between, lane = 0.0, lane_id
+        for _ in range(3):
+            links = self.api.lane.getLinks(lane)
+            if not links:
+                return None
+            if not links[0][0].startswith(":"):
+                return links[0][0], between
+            lane = links[0][0]
+            between += float(self.api.lane.getLength(lane))
+        return None
 
     def _lane_width(self, lane_id: str) -> float:
         """The lane's width [m], read once."""
