@@ -144,43 +144,47 @@ def test_a_lane_a_car_beyond_it_changes_into_is_not_changed_into():
     assert chooser.choose(DWELL + 2.0, _own(), [_free_left()], THROUGH, 0) == 1
 
 
-def test_a_blinker_beyond_the_target_lane_contests_it_and_ours_shows_a_change(nets):
-    """Three lanes: a car on lane 2 alongside a car on lane 0 that blinks to its right
-    (into lane 1) contests lane 1 for it; not when it blinks left, nor far ahead. Our
-    own cars show a change under way (``indicate``) and give the signals back."""
+@pytest.fixture
+def wide_backend(nets):
+    """SUMO (libsumo) on the three-lane ``wide`` net, closed after the test."""
     backend = ApiBackend("libsumo")
     backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
                    "--no-warnings"])
-    try:
-        v = backend.api.vehicle
-        backend.api.route.add("r", ["AB"])
-        for vid, lane, pos in (("me", 0, 60.0), ("beside", 2, 63.0), ("ahead", 2, 120.0)):
-            v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed="0")
-            v.setLaneChangeMode(vid, 0)
-            v.setSpeed(vid, 0.0)
-        backend.step()
+    yield backend
+    backend.close()
 
-        def contested() -> bool:
-            backend.refresh()
-            return next(n for n in backend.neighbour_lanes("me") if n.side == 1).contested
 
-        assert not contested()
-        v.setSignals("ahead", BLINKER[-1])  # far ahead: not alongside
-        assert not contested()
-        v.setSignals("beside", BLINKER[1])  # to its left: away from lane 1
-        assert not contested()
-        v.setSignals("beside", BLINKER[-1])  # to its right: into lane 1
-        assert contested()
-        assert not any(n.contested for n in backend.neighbour_lanes("beside"))
-        for _ in range(5):  # shown at every step while the change is under way
-            backend.indicate("me", 1)
-            backend.step()
-            assert v.getSignals("me") & BLINKER[1] and not v.getSignals("me") & BLINKER[-1]
-        backend.indicate("me", 0)
-        backend.step()
-        assert not v.getSignals("me") & (BLINKER[1] | BLINKER[-1])
-    finally:
-        backend.close()
+def test_a_blinker_beyond_the_target_lane_contests_it_and_ours_shows_a_change(wide_backend):
+    """Three lanes: a car on lane 2 alongside a car on lane 0 that blinks to its right
+    (into lane 1) contests lane 1 for it; not when it blinks left, nor far ahead. Our
+    own cars show a change under way (``indicate``) and give the signals back."""
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, lane, pos in (("me", 0, 60.0), ("beside", 2, 63.0), ("ahead", 2, 120.0)):
+        v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed="0")
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, 0.0)
+    wide_backend.step()
+
+    def contested() -> bool:
+        wide_backend.refresh()
+        return next(n for n in wide_backend.neighbour_lanes("me") if n.side == 1).contested
+
+    assert not contested()
+    v.setSignals("ahead", BLINKER[-1])  # far ahead: not alongside
+    assert not contested()
+    v.setSignals("beside", BLINKER[1])  # to its left: away from lane 1
+    assert not contested()
+    v.setSignals("beside", BLINKER[-1])  # to its right: into lane 1
+    assert contested()
+    assert not any(n.contested for n in wide_backend.neighbour_lanes("beside"))
+    for _ in range(5):  # shown at every step while the change is under way
+        wide_backend.indicate("me", 1)
+        wide_backend.step()
+        assert v.getSignals("me") & BLINKER[1] and not v.getSignals("me") & BLINKER[-1]
+    wide_backend.indicate("me", 0)
+    wide_backend.step()
+    assert not v.getSignals("me") & (BLINKER[1] | BLINKER[-1])
 
 
 @pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])
@@ -236,77 +240,65 @@ def test_a_follower_may_make_the_car_drop_back_only_while_it_would_stop_in_its_l
     (9.0, 3.0, False),  # ... beyond them
 ])
 def test_a_follower_on_the_target_lane_counts_within_its_gap_and_window_only(
-        nets, behind, speed, counts):
+        wide_backend, behind, speed, counts):
     """A car on AB_1 whose front is ``behind`` m behind the rear of "me" on AB_0 (it
     changing left, while it could still stop in its lane) is dropped behind (a negative
     side gap) within its minimum gap plus FOLLOWER_WINDOW s at its speed only. With that
     window at 1 m/s at least, a car standing 3 m behind counted, and two fleet cars
     swapping lanes each stood for the other (penetration study, share 1.0, density 120,
     seed 2, R4e0)."""
-    backend = ApiBackend("libsumo")
-    backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
-                   "--no-warnings"])
-    try:
-        v = backend.api.vehicle
-        backend.api.route.add("r", ["AB"])
-        v.add("me", "r", departLane="0", departPos="60", departSpeed="0")
-        pos = 60.0 - v.getLength("me") - behind  # m, the follower's front
-        v.add("other", "r", departLane="1", departPos=str(pos), departSpeed=str(speed))
-        for vid, target in (("me", 0.0), ("other", speed)):
-            v.setLaneChangeMode(vid, 0)
-            v.setSpeedMode(vid, 0)
-            v.setSpeed(vid, target)
-        backend.step()
-        assert v.getLanePosition("other") == pytest.approx(pos, abs=1e-6)  # as inserted
-        side_gap = backend.surroundings("me", 100.0, change_side=1, followers=True).side_gap
-        assert (side_gap < 0.0) is counts
-        if counts:
-            assert side_gap == pytest.approx(-(behind + 2 * v.getLength("me")), abs=1e-6)
-    finally:
-        backend.close()
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    v.add("me", "r", departLane="0", departPos="60", departSpeed="0")
+    pos = 60.0 - v.getLength("me") - behind  # m, the follower's front
+    v.add("other", "r", departLane="1", departPos=str(pos), departSpeed=str(speed))
+    for vid, target in (("me", 0.0), ("other", speed)):
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeedMode(vid, 0)
+        v.setSpeed(vid, target)
+    wide_backend.step()
+    assert v.getLanePosition("other") == pytest.approx(pos, abs=1e-6)  # as inserted
+    side_gap = wide_backend.surroundings("me", 100.0, change_side=1, followers=True).side_gap
+    assert (side_gap < 0.0) is counts
+    if counts:
+        assert side_gap == pytest.approx(-(behind + 2 * v.getLength("me")), abs=1e-6)
 
 
-def test_a_car_ahead_with_its_body_over_the_line_into_the_lane_is_a_leader(nets):
+def test_a_car_ahead_with_its_body_over_the_line_into_the_lane_is_a_leader(wide_backend):
     """SUMO has a car on one lane only: one standing on AB_1 with its body 0.3 m over the
     line into AB_0 is the leader of a car on AB_0 behind it (the gap from bumper to
     bumper), not when it stands in its lane's centre, nor over the line on its other side,
     nor beyond the look-ahead."""
     import math
 
-    backend = ApiBackend("libsumo")
-    backend.start(["-n", str(nets["wide"]), "--step-length", "0.1", "--no-step-log",
-                   "--no-warnings"])
-    try:
-        v, lane = backend.api.vehicle, backend.api.lane
-        backend.api.route.add("r", ["AB"])
-        for vid, index, pos in (("me", 0, 40.0), ("across", 1, 70.0)):
-            v.add(vid, "r", departLane=str(index), departPos=str(pos), departSpeed="0")
-            v.setLaneChangeMode(vid, 0)
-            v.setSpeed(vid, 0.0)
-        backend.step()
-        (x0, y0), (x1, y1) = lane.getShape("AB_1")[:2]
-        heading = math.atan2(y1 - y0, x1 - x0)
-        fx, fy = v.getPosition("across")
+    v, lane = wide_backend.api.vehicle, wide_backend.api.lane
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, index, pos in (("me", 0, 40.0), ("across", 1, 70.0)):
+        v.add(vid, "r", departLane=str(index), departPos=str(pos), departSpeed="0")
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, 0.0)
+    wide_backend.step()
+    (x0, y0), (x1, y1) = lane.getShape("AB_1")[:2]
+    heading = math.atan2(y1 - y0, x1 - x0)
+    fx, fy = v.getPosition("across")
 
-        def leader_with_offset(offset: float, look_ahead: float = 100.0):
-            """The leader of "me" with "across" placed ``offset`` m left of AB_1's centre."""
-            v.moveToXY("across", "AB", 1, fx - offset * math.sin(heading),
-                       fy + offset * math.cos(heading), v.getAngle("across"), 2)
-            backend.step()
-            assert v.getLaneID("across") == "AB_1"
-            sur = backend.surroundings("me", look_ahead)
-            return sur.leader_id, sur.leader_gap
+    def leader_with_offset(offset: float, look_ahead: float = 100.0):
+        """The leader of "me" with "across" placed ``offset`` m left of AB_1's centre."""
+        v.moveToXY("across", "AB", 1, fx - offset * math.sin(heading),
+                   fy + offset * math.cos(heading), v.getAngle("across"), 2)
+        wide_backend.step()
+        assert v.getLaneID("across") == "AB_1"
+        sur = wide_backend.surroundings("me", look_ahead)
+        return sur.leader_id, sur.leader_gap
 
-        width = v.getWidth("across")
-        over = 0.5 * lane.getWidth("AB_1") - 0.5 * width + 0.3  # m right of the centre
-        found, gap = leader_with_offset(-over)
-        assert found == "across"
-        assert gap == pytest.approx(70.0 - v.getLength("across") - 40.0, abs=0.1)
-        assert leader_with_offset(0.0)[0] == ""
-        assert leader_with_offset(over)[0] == ""
-        assert leader_with_offset(-over, look_ahead=20.0)[0] == ""
-    finally:
-        backend.close()
+    width = v.getWidth("across")
+    over = 0.5 * lane.getWidth("AB_1") - 0.5 * width + 0.3  # m right of the centre
+    found, gap = leader_with_offset(-over)
+    assert found == "across"
+    assert gap == pytest.approx(70.0 - v.getLength("across") - 40.0, abs=0.1)
+    assert leader_with_offset(0.0)[0] == ""
+    assert leader_with_offset(over)[0] == ""
+    assert leader_with_offset(-over, look_ahead=20.0)[0] == ""
 
 
 def test_from_inside_a_junction_a_car_beyond_it_with_its_body_over_the_line_is_a_leader(
