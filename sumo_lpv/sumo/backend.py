@@ -492,9 +492,7 @@ class ApiBackend:
         closer than ``within`` m whose body reaches INTRUSION m or more over the line into
         that lane: (ID, gap [m] from the front bumper to its rear, speed [m/s]), or None."""
         v = self.api.vehicle
-        count = self._lane_counts.get(edge)
-        if count is None:
-            count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
+        count = self._lane_count(edge)
         found = None
         for side, mode in ((1, NEIGHBOUR_LEADERS_LEFT), (-1, NEIGHBOUR_LEADERS_RIGHT)):
             if not 0 <= index + side < count:
@@ -528,9 +526,7 @@ class ApiBackend:
         to_out = (float(self.api.lane.getLength(lane_id)) - float(v.getLanePosition(vehicle_id))
                   + between)  # m from the front bumper to the start of that lane
         edge, _, index = out.rpartition("_")
-        count = self._lane_counts.get(edge)
-        if count is None:
-            count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
+        count = self._lane_count(edge)
         found = None
         for side in (1, -1):
             beside = int(index) + side
@@ -561,6 +557,13 @@ class ApiBackend:
             lane = links[0][0]
             between += float(self.api.lane.getLength(lane))
         return None
+
+    def _lane_count(self, edge: str) -> int:
+        """The edge's number of lanes, read once."""
+        count = self._lane_counts.get(edge)
+        if count is None:
+            count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
+        return count
 
     def _lane_width(self, lane_id: str) -> float:
         """The lane's width [m], read once."""
