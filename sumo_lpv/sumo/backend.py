@@ -501,10 +501,8 @@ class ApiBackend:
                 gap = float(dist) + self._min_gap(vehicle_id)
                 if not 0.0 < gap < within:
                     continue
-                over = (-side * float(v.getLateralLanePosition(other))
-                        + 0.5 * float(v.getWidth(other))
-                        - 0.5 * self._lane_width(v.getLaneID(other)))
-                if over >= INTRUSION:
+                if self._over_the_line(other, -side, float(v.getWidth(other)),
+                                       v.getLaneID(other)) >= INTRUSION:
                     found, within = (other, gap, float(v.getSpeed(other))), gap
         return found
 
@@ -538,9 +536,8 @@ class ApiBackend:
                 gap = to_out + length - car.to_lane_end - car.length
                 if not 0.0 < gap < within:
                     continue
-                over = (-side * float(v.getLateralLanePosition(car.vehicle_id))
-                        + 0.5 * car.width - 0.5 * self._lane_width(beside_id))
-                if over >= INTRUSION:
+                if self._over_the_line(car.vehicle_id, -side, car.width,
+                                       beside_id) >= INTRUSION:
                     found, within = (car.vehicle_id, gap, car.speed), gap
         return found
 
@@ -557,6 +554,12 @@ class ApiBackend:
             lane = links[0][0]
             between += float(self.api.lane.getLength(lane))
         return None
+
+    def _over_the_line(self, vehicle_id: str, side: int, width: float, lane_id: str) -> float:
+        """How far [m] the body of vehicle ``vehicle_id`` (``width`` m wide, on ``lane_id``)
+        reaches over its lane's line on ``side`` (+1 left, -1 right; negative: short of it)."""
+        return (side * float(self.api.vehicle.getLateralLanePosition(vehicle_id))
+                + 0.5 * width - 0.5 * self._lane_width(lane_id))
 
     def _lane_count(self, edge: str) -> int:
         """The edge's number of lanes, read once."""
