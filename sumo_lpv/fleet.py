@@ -14,7 +14,13 @@ vehicles see each other as ordinary SUMO vehicles. Per SUMO step ``Fleet.step`` 
 (the ego's surroundings query and planner), advances the inner loops of all LPV-driven
 vehicles in one compiled call (``fleet_loop.FleetLoop``; other controllers run their
 ``InnerLoop`` one by one) and places them. The plant has the ego's geometry (CoG to front
-bumper); SUMO keeps the vehicle's own type.
+bumper); SUMO keeps the vehicle's own type, and the driver takes its body's length and
+width from it (``BodyGeometry.sized``): with the ego's 3 m, a fleet car of SUMO's default
+5 m type waiting for a planned change's gap 4 m into Dne6 (CoG 3 m in) had its rear 0.8
+m back in the junction it had left, and took its rear to have left a conflict area 2 m
+before it had, and its length for keep-clear at the next junction 2 m short
+(penetration study, share 1.0, density 120, seed 4, d7 at 377 s: the queue behind it
+stood inside the 42 m link until the run ended stuck).
 
 Outputs: ``fleet_trajectory.parquet`` (one row per vehicle per SUMO step, column
 ``vehicle_id``), ``fleet_vehicles.csv`` (one row per vehicle) and the figures of
@@ -189,10 +195,12 @@ class Fleet:
         except (RouteError, StopIteration, ValueError):
             self.refused.append(vehicle_id)
             return
-        lanes = LanePlan(self.net, route, VCLASS, *path_shaping(self.params,
-                                                                self.planner_config), lane)
+        body = self.body.sized(self.params, *self.sumo.size(vehicle_id))
+        lanes = LanePlan(self.net, route, VCLASS,
+                         *path_shaping(self.params, self.planner_config), lane,
+                         body.cog_to_rear(self.params))
         driver = FleetDriver(self.backend, vehicle_id, path, self._controller(), self.params,
-                             self.planner_config, self.body, net=self.net, lanes=lanes)
+                             self.planner_config, body, net=self.net, lanes=lanes)
         driver.join(dt, self.sumo.speed(vehicle_id))
         if isinstance(driver.controller, LPVCascade):
             if self._loop is None:

@@ -122,6 +122,10 @@ BLEND_SPACING = 0.5  # m between the points of the blend
 # the ego (3 m), its standing gap (2.5 m) and SWING_OUT_ROOM (12.25 m), 2 m to spare
 FULL_ROOM = 20.0
 HOLD_MARGIN = 1.0  # m before the start of the fixed move where the CoG waits at the latest
+# m from the edge's start to the rear of a car waiting there for a planned change's gap, at
+# the least: HOLD_MIN keeps the 3 m ego's rear 1.4 m off the junction, a 5 m fleet car's
+# not (``fleet``: its rear stood 0.8 m back in the junction)
+WAIT_REAR_CLEARANCE = 0.5
 # m of an edge the CoG has driven before a change is begun there: SUMO inserts departing
 # cars at the start of a lane (departPos base, at up to the lane's speed), and neither its
 # insertion nor the car inserted sees a car whose body is already over the line into that
@@ -354,10 +358,13 @@ class LanePlan:
     is where the ego waits for a planned change's gap."""
 
     def __init__(self, net, route: list[str], vclass: str, smoothing: float,
-                 max_curvature: float, first_lane: int | None = None) -> None:
+                 max_curvature: float, first_lane: int | None = None,
+                 cog_to_rear: float = 0.0) -> None:
         """``smoothing`` [m], ``max_curvature`` [1/m] and ``first_lane``: as the ego's
-        reference path (whose lanes are ``network.choose_lanes`` of the whole route)."""
+        reference path (whose lanes are ``network.choose_lanes`` of the whole route);
+        ``cog_to_rear`` [m]: the car's, for where it waits (``_tactical_changes``)."""
         self.net, self.route, self.vclass = net, route, vclass
+        self.cog_to_rear = cog_to_rear
         self.smoothing, self.max_curvature = smoothing, max_curvature
         self.chooser = LaneChooser()
         self.planned_changes = 0  # planned changes made on gaps (``pending``), not fixed moves
@@ -469,7 +476,8 @@ class LanePlan:
                 continue
             if lanes[1] < lanes[0]:  # to the right: SWAP_STAGGER earlier
                 start = max(start - SWAP_STAGGER, HOLD_MIN)
-            found.append(PlannedChange(k, *lanes, begin + start - HOLD_MARGIN))
+            wait = max(start - HOLD_MARGIN, self.cog_to_rear + WAIT_REAR_CLEARANCE)
+            found.append(PlannedChange(k, *lanes, begin + wait))
         return found
 
     def continuations(self, edge: str) -> dict[int, tuple[str, str, float]]:

@@ -301,7 +301,8 @@ def _set_up(scenario: Scenario, out_dir: Path, backend: SumoBackend | None, net:
                             design.settings.dynamic.sample_time_s, body)
     else:
         lanes = LanePlan(net, route, scenario.ego.vclass,
-                         *path_shaping(params, scenario.planner))
+                         *path_shaping(params, scenario.planner),
+                         cog_to_rear=body.cog_to_rear(params))
         ego = EgoDriver(backend, ego_id, path, controller, params, scenario.planner, body,
                         log_inner=scenario.output.log_rate == "inner",
                         robustness=scenario.robustness, seed=scenario.seed, net=net,

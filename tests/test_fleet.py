@@ -69,17 +69,34 @@ def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
     assert summary["traffic_human_trips"] + summary["traffic_human_unfinished"] > 0
 
 
-def test_a_vehicle_joins_on_the_lane_sumo_inserted_it_on(networks, tmp_path):
+def test_a_vehicle_joins_on_the_lane_sumo_inserted_it_on(networks, tmp_path, monkeypatch):
     """A route's own lane plan on a two-lane straight road is lane 1 (the last edge is left
     by its rightmost-but-one lane); a car SUMO inserts on lane 0 keeps lane 0, which the
-    route allows: no sideways jump onto lane 1 at its first step."""
+    route allows: no sideways jump onto lane 1 at its first step. Its driver's body is as
+    long and wide as its SUMO type (7.5 m, 2.2 m), its front where the plant's is."""
+    import sumo_lpv.fleet
+    from sumo_lpv.vehicle import BodyGeometry, VehicleParams
+
+    bodies = []
+    joined = sumo_lpv.fleet.FleetDriver.__init__
+
+    def recording(self, *args, **kwargs) -> None:
+        joined(self, *args, **kwargs)
+        bodies.append((self.length, self.width, self.front,
+                       self.lanes.cog_to_rear if self.lanes else None))
+
+    monkeypatch.setattr(sumo_lpv.fleet.FleetDriver, "__init__", recording)
     routes = tmp_path / "left_lane.rou.xml"
-    routes.write_text('<routes><vehicle id="bg0" depart="20" departLane="0" '
+    routes.write_text('<routes><vType id="long" length="7.5" width="2.2"/>'
+                      '<vehicle id="bg0" type="long" depart="20" departLane="0" '
                       'departSpeed="max"><route edges="AB BC"/></vehicle></routes>')
     scenario = load_scenario(networks["straight"], {
         "density": 0.0, "routes": [str(routes)], "duration": 45.0, "fleet": {"count": 1},
         "ego": {"route": ["AB", "BC"]}, "output": {"plots": False}})
     summary = execute(scenario, tmp_path / "run").summary
+    front = BodyGeometry().cog_to_front(VehicleParams())
+    assert bodies == [(pytest.approx(7.5), pytest.approx(2.2), pytest.approx(front),
+                       pytest.approx(7.5 - front))]
     rows = pd.read_parquet(tmp_path / "run" / "fleet_trajectory.parquet")
     assert summary["fleet_vehicles"] == 1 and summary["fleet_collisions"] == 0
     on_edges = rows[~rows["edge"].str.startswith(":")]

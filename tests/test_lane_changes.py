@@ -22,6 +22,7 @@ from sumo_lpv.lane_change import (
     MIN_CHANGE_LENGTH,
     SAME_PLAN,
     SWING_OUT_ROOM,
+    WAIT_REAR_CLEARANCE,
     LaneChooser,
     Own,
     changed_path,
@@ -717,18 +718,29 @@ def test_two_cars_swapping_lanes_wait_apart_and_both_change(tmp_path, length):
     from sumo_lpv.config import PlannerConfig
     from sumo_lpv.ego import path_shaping, reference_path
     from sumo_lpv.lane_change import LanePlan
-    from sumo_lpv.vehicle import VehicleParams
+    from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 
     net_file = sumo_networks.swap_lanes(tmp_path / "net", length)
     net = read_net(net_file)
     params, planner = VehicleParams(), PlannerConfig()
-    waits = {}
+    waits, long_waits, bc_start = {}, {}, {}
+    rear = 5.0 - BodyGeometry().cog_to_front(params)  # CoG to rear of SUMO's 5 m car
     for turn, first_lane in (("CD", 0), ("CF", 1)):
         route = ["AB", "BC", turn]
         path = reference_path(net, route, params, planner, first_lane=first_lane)
         plan = LanePlan(net, route, "passenger", *path_shaping(params, planner), first_lane)
         waits[turn] = plan.wait_at(path, 200.0, 200.0, "AB", first_lane)
+        plan = LanePlan(net, route, "passenger", *path_shaping(params, planner), first_lane,
+                        rear)
+        long_waits[turn] = plan.wait_at(path, 200.0, 200.0, "AB", first_lane)
+        bc_start[turn] = next(s for s in np.arange(0.0, path.length, 0.05)
+                              if path.label(s)[0] == "BC")
     assert waits["CF"] == pytest.approx(waits["CD"] - SWAP_STAGGER, abs=0.5)
+    # a 5 m car waits with its rear off the junction, still a car and a gap apart
+    for turn in ("CD", "CF"):
+        assert long_waits[turn] - rear >= bc_start[turn] + WAIT_REAR_CLEARANCE - 0.06
+        assert long_waits[turn] >= waits[turn]
+    assert long_waits["CD"] - long_waits["CF"] >= 5.0 + 2.5
 
     routes = tmp_path / "swap.rou.xml"
     routes.write_text("<routes>\n" + "".join(

@@ -7,9 +7,27 @@ import math
 import numpy as np
 import pytest
 
-from sumo_lpv.vehicle import BicyclePlant, VehicleParams, VehicleState, derivatives
+from sumo_lpv.vehicle import (
+    BicyclePlant,
+    BodyGeometry,
+    VehicleParams,
+    VehicleState,
+    derivatives,
+)
 
 P = VehicleParams()
+
+
+def test_a_body_sized_to_another_length_keeps_its_front():
+    """``BodyGeometry.sized``: SUMO's 5 m, 1.8 m wide car around the plant's axles, the
+    CoG to front bumper unchanged, the rest behind; shorter than the front and the axles,
+    no rear overhang."""
+    params, body = VehicleParams(), BodyGeometry()
+    long = body.sized(params, 5.0, 1.8)
+    assert long.length(params) == pytest.approx(5.0) and long.width == 1.8
+    assert long.cog_to_front(params) == body.cog_to_front(params)
+    assert long.cog_to_front(params) + long.cog_to_rear(params) == pytest.approx(5.0)
+    assert body.sized(params, 2.0, 1.6).rear_overhang == 0.0
 
 
 def test_straight_line_force_balances_drag_and_friction():

@@ -36,6 +36,11 @@ class FleetSumo:
     def speed(self, vehicle_id: str) -> float:
         return float(self.api.vehicle.getSpeed(vehicle_id))
 
+    def size(self, vehicle_id: str) -> tuple[float, float]:
+        """The vehicle's length and width [m], of its SUMO type."""
+        v = self.api.vehicle
+        return float(v.getLength(vehicle_id)), float(v.getWidth(vehicle_id))
+
     def lane_on(self, vehicle_id: str, edge: str) -> int | None:
         """The index of the lane of ``edge`` SUMO has the vehicle on (None: not on it)."""
         if self.api.vehicle.getRoadID(vehicle_id) != edge:

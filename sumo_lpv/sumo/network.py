@@ -44,8 +44,9 @@ POOR_CHANGE_COST = 0.05
 # of an edge under 50 m, ``_change_span``): a test holds the two together
 CHANGE_ROOM = 40.0
 # m of the edge before the start of a planned change's fixed move: the car waiting for its
-# gap (``lane_change.LanePlan``, its CoG HOLD_MARGIN before that start) has its rear off
-# the junction; on shorter stretches the fixed move is kept (on the edges under
+# gap (``lane_change.LanePlan``, its CoG HOLD_MARGIN before that start) has the 3 m ego's
+# rear off the junction (a longer car waits further on, ``lane_change.WAIT_REAR_CLEARANCE``);
+# on shorter stretches the fixed move is kept (on the edges under
 # CHANGE_ROOM, as the lane plan's cost assumes: a test holds the two together)
 HOLD_MIN = 4.0
 # m: a change to the right waits this much earlier than one to the left on the same edge,

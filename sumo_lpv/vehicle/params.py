@@ -73,3 +73,14 @@ class BodyGeometry:
     def cog_to_front(self, params: VehicleParams) -> float:
         """CoG to front bumper, m."""
         return params.a + self.front_overhang
+
+    def cog_to_rear(self, params: VehicleParams) -> float:
+        """CoG to rear bumper, m."""
+        return params.b + self.rear_overhang
+
+    def sized(self, params: VehicleParams, length: float, width: float) -> BodyGeometry:
+        """This geometry as a body ``length`` m long (bumper to bumper) and ``width`` m
+        wide: the same front (CoG to front bumper), the rear overhang what is left (none
+        when the length is shorter than the front overhang and the wheelbase)."""
+        rear = max(length - self.front_overhang - params.wheelbase, 0.0)
+        return BodyGeometry(self.front_overhang, rear, width)
