@@ -250,6 +250,55 @@ def test_keep_clear_waits_for_room_beyond_the_junction():
     assert decide(STANDING, moving, GO_PROFILE).stop_at == math.inf
 
 
+def test_keep_clear_counts_the_cars_that_will_join_the_queue_beyond():
+    """A queue stands 20 m beyond the exit; the ego (4.6 m, gap 2.5 m) needs 7.1 m. With
+    one car of 5 m ahead on the way 12.5 m are left and it goes; with two, 5 m, and it
+    keeps clear, whatever its leader does; with no car standing beyond, it goes."""
+    free = Approach(entry=5.0, exit=25.0, areas=(Area(10.0, 14.0),))
+    one = free._replace(queue_rear=20.0, joining=(5.0,), leader_rear=26.0, leader_speed=8.0)
+    assert decide(STANDING, one, GO_PROFILE).stop_at == math.inf
+    two = one._replace(joining=(5.0, 5.0))
+    assert decide(STANDING, two, GO_PROFILE) == (5.0, KEEP_CLEAR)
+    assert decide(STANDING, two._replace(queue_rear=math.inf), GO_PROFILE).stop_at == math.inf
+
+
+def test_the_queue_beyond_a_junction_is_read_with_the_cars_on_the_way_to_it(tmp_path):
+    """Straight W->E over crossroads: the last standing car on the lane beyond (CE_0) and
+    the cars that will join it, those behind it there and on the ego's internal lane;
+    the ego itself, mapped there by SUMO, is none of them; none standing: no queue."""
+    from types import SimpleNamespace
+
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.backend import LaneVehicle
+    from sumo_lpv.sumo.junctions import JunctionObserver, crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.crossroads(tmp_path))
+    path = reference_path(net, ["WC", "CE"], VehicleParams(), PlannerConfig())
+    (crossing,) = crossings(net, path, 1.6)
+    lane, length = crossing.beyond
+    assert lane.startswith("CE_") and length == pytest.approx(net.getLane(lane).getLength())
+    assert crossing.way and all(via.startswith(":C_") for via in crossing.way)
+
+    def car(name: str, to_end: float, speed: float, length: float = 5.0) -> LaneVehicle:
+        return LaneVehicle(name, to_end, speed, 0.0, length, 1.8, ())
+
+    head = car("head", length - 30.0, 0.0)  # front 30 m in, standing
+    tail = car("tail", length - 17.0, 0.1)  # front 17 m in, rear 12 m: the last standing
+    coming = car("coming", length - 4.0, 6.0, 4.0)  # behind it, moving
+    on_lanes = {lane: [head, coming, tail], crossing.way[-1]: [car("inside", 3.0, 5.0),
+                                                               car("ego", 9.0, 5.0)]}
+    backend = SimpleNamespace(lane_vehicles=lambda lane_id: on_lanes.get(lane_id, []))
+    observer = JunctionObserver(backend, "ego")
+    assert observer._queue_beyond(crossing) == (pytest.approx(12.0), (4.0, 5.0))
+    on_lanes[lane] = [head._replace(speed=3.0), tail._replace(speed=3.0), coming]
+    assert observer._queue_beyond(crossing) == (math.inf, ())
+
+
 def test_each_junction_is_counted_once_per_kind():
     counts = DecisionCounts()
     for _ in range(5):

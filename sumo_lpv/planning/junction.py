@@ -49,7 +49,16 @@ it, set off as its light turned green into a car of that turn standing in the ar
 tail of a queue (penetration study, share 1.0, density 120, seed 1, 311.9 s); 21 left turns
 of barcelona_grid wait 0.2-5.2 m inside such an area (R4e4 -> Dne8 at d9: 5.2 m).
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
-less than its length and minimum gap behind the junction's exit.
+less than its length and minimum gap behind the junction's exit, nor while a queue
+standing on the lane beyond would, once the cars ahead of the ego on the way (inside the
+junction, and behind the queue's last car on that lane) have joined it, each with the
+ego's minimum gap (as SUMO's drivers count the space behind a junction,
+``MSVehicle::checkRewindLinkLanes``). With the leader alone, four fleet cars entered d7's
+42 m link behind a car that stopped 4 m onto Dne6 to wait for a lane change, the last two
+(372.9 s, 377.7 s) while it crept there at under 1 m/s behind their moving leaders, and
+stood inside the junction until the run ended stuck (penetration study, share 1.0,
+density 120, seed 4). The first two entered while it still drove inside at 3-7 m/s, as
+SUMO's drivers would have.
 
 Everything is in SI units; no SUMO here (see ``sumo.junctions`` for the network side).
 """
@@ -105,7 +114,10 @@ class Area(NamedTuple):
 class Approach(NamedTuple):
     """One junction as the ego approaches it: the path's entry and exit of the junction
     (m), its conflict areas, the leader's rear (m, inf: none) and speed [m/s] for
-    keep-clear, the internal stops (m) and, per area, whether its link has priority."""
+    keep-clear, the internal stops (m), per area whether its link has priority, and the
+    queue on the lane beyond for keep-clear: where the rear of the last car standing there
+    is (m behind the exit, inf: none stands) and the lengths [m] of the cars that will join
+    it ahead of the ego (on the way through the junction, and behind it on that lane)."""
 
     entry: float
     exit: float
@@ -114,6 +126,8 @@ class Approach(NamedTuple):
     leader_speed: float = 0.0
     stops: tuple[float, ...] = ()
     priority: tuple[bool, ...] = ()  # per area; missing: True
+    queue_rear: float = math.inf
+    joining: tuple[float, ...] = ()
 
 
 class Ego(NamedTuple):
@@ -262,10 +276,14 @@ def decide(ego: Ego, approach: Approach, go: GoProfile) -> Decision:
 
 
 def _queued_beyond(ego: Ego, approach: Approach) -> bool:
-    """The leader stands (nearly) less than a car's room beyond the junction's exit."""
-    room = approach.leader_rear - approach.exit
-    return (approach.leader_speed < KEEP_CLEAR_SPEED and approach.leader_rear > approach.entry
-            and room < ego.length + ego.min_gap)
+    """The leader stands (nearly) less than the ego's room beyond the junction's exit, or
+    the queue on the lane beyond leaves less than that once the cars ahead of the ego on
+    the way have joined it (see the module doc)."""
+    need = ego.length + ego.min_gap
+    left = approach.queue_rear - sum(length + ego.min_gap for length in approach.joining)
+    return left < need or (approach.leader_speed < KEEP_CLEAR_SPEED
+                           and approach.leader_rear > approach.entry
+                           and approach.leader_rear - approach.exit < need)
 
 
 @dataclass

@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 import shapely
 
-from sumo_lpv.planning.junction import Approach, Area, Foe
+from sumo_lpv.planning.junction import KEEP_CLEAR_SPEED, Approach, Area, Foe
 from sumo_lpv.planning.path import nearest_on_polyline
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.sumo.backend import SumoBackend
@@ -101,6 +101,8 @@ class Crossing(NamedTuple):
     watched: frozenset[str] = frozenset()  # the lanes of the conflicts' watches
     priority: tuple[bool, ...] = ()  # per conflict: its foe link has priority
     unwatched: tuple[Area, ...] = ()  # the conflicts' areas, none with a foe
+    way: tuple[str, ...] = ()  # the internal lanes of the ego's link
+    beyond: tuple[str, float] = ("", 0.0)  # the lane the link leads to, and its length (m)
 
 
 def crossings(net, path: ReferencePath, ego_width: float) -> list[Crossing]:
@@ -155,7 +157,9 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
                     frozenset(lane for link in shared for lane in link.lanes),
                     frozenset().union(*(c.lanes for c in conflicts)),
                     tuple(not c.foe_yields for c in conflicts),
-                    tuple(Area(c.enter, c.exit) for c in conflicts))
+                    tuple(Area(c.enter, c.exit) for c in conflicts),
+                    tuple(lane.getID() for lane in via_lanes(net, ego)),
+                    (ego.getToLane().getID(), float(ego.getToLane().getLength())))
 
 
 class _LinkLine(NamedTuple):
@@ -399,7 +403,23 @@ class JunctionObserver:
         else:
             areas = crossing.unwatched
         return Approach(crossing.entry, crossing.exit, areas, leader_rear, leader_speed,
-                        crossing.stops, crossing.priority)
+                        crossing.stops, crossing.priority, *self._queue_beyond(crossing))
+
+    def _queue_beyond(self, crossing: Crossing) -> tuple[float, tuple[float, ...]]:
+        """For keep-clear (``Approach.queue_rear``, ``Approach.joining``): where [m behind
+        the exit] the rear of the last car standing on the lane the ego's link leads to is
+        (inf: none), and the lengths [m] of the cars behind it there and on the link."""
+        lane, length = crossing.beyond
+        cars = sorted((c for c in self.backend.lane_vehicles(lane)
+                       if c.vehicle_id != self.vehicle_id), key=lambda c: -c.to_lane_end)
+        tail = next((i for i, c in enumerate(cars) if c.speed < KEEP_CLEAR_SPEED), None)
+        if tail is None:
+            return math.inf, ()
+        joining = [c.length for c in cars[:tail]]
+        for via in crossing.way:
+            joining += [c.length for c in self.backend.lane_vehicles(via)
+                        if c.vehicle_id != self.vehicle_id]
+        return length - cars[tail].to_lane_end - cars[tail].length, tuple(joining)
 
     def _foes(self, conflict: Conflict, ego_state: str) -> tuple[Foe, ...]:
         """The cars on the conflict's watched lanes that have not left its area (the ego's
