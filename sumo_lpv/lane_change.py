@@ -30,7 +30,9 @@ No change, for speed or planned, is begun in the first START_MARGIN m of an edge
 SUMO inserts departing cars), unless a planned change's wait comes earlier, nor into a lane
 that a car beyond it, alongside, shows by its blinker it is changing into
 (``NeighbourLane.contested``); the ego's own blinker shows a change under way
-(``SumoBackend.indicate``), for the other cars driven so.
+(``SumoBackend.indicate``), for the other cars driven so, and one it waits for a gap to
+make, as SUMO's drivers show a change they want: a car driven so behind it on the target
+lane lets it in (``sumo.backend.COOPERATE_SPEED``), and does not take it for contesting.
 
 Planned (strategic) changes are made the same way. The lane plan (``network.choose_lanes``)
 puts the change its next turn needs on an edge, and the centre-line moves across there along

@@ -35,6 +35,8 @@ from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import (
     BLINKER,
+    COOPERATE_DECEL,
+    COOPERATE_SPEED,
     ApiBackend,
     LaneVehicle,
     NeighbourLane,
@@ -178,6 +180,10 @@ def test_a_blinker_beyond_the_target_lane_contests_it_and_ours_shows_a_change(wi
     assert not contested()
     v.setSignals("beside", BLINKER[-1])  # to its right: into lane 1
     assert contested()
+    wide_backend.indicate("beside", -1, waiting=True)  # ours, waiting for its gap: ...
+    assert not contested()
+    wide_backend.indicate("beside", -1)  # ... not; changing
+    assert contested()
     assert not any(n.contested for n in wide_backend.neighbour_lanes("beside"))
     for _ in range(5):  # shown at every step while the change is under way
         wide_backend.indicate("me", 1)
@@ -186,6 +192,49 @@ def test_a_blinker_beyond_the_target_lane_contests_it_and_ours_shows_a_change(wi
     wide_backend.indicate("me", 0)
     wide_backend.step()
     assert not v.getSignals("me") & (BLINKER[1] | BLINKER[-1])
+
+
+def test_a_car_waiting_ahead_beside_to_change_in_is_let_in(wide_backend):
+    """Three lanes: a car standing ahead on lane 0 that blinks to its left (into lane 1)
+    is the leader of a car on lane 1 that can stop behind it braking no harder than
+    COOPERATE_DECEL, at the gap to its rear; not while it blinks the other way, both ways
+    (hazard lights) or not at all, nor for a car too near at 12 m/s to stop behind it so,
+    nor once it drives off."""
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, lane, pos, speed in (("me", 1, 40.0, 0.0), ("fast", 1, 55.0, 12.0),
+                                  ("waiting", 0, 70.0, 0.0)):
+        v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed=str(speed))
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, speed)
+    wide_backend.step()
+
+    def leader(vid: str) -> tuple[str, float]:
+        wide_backend.refresh()
+        sur = wide_backend.surroundings(vid, 100.0)
+        return sur.leader_id, sur.leader_gap
+
+    fast_gap = 70.0 - 5.0 - v.getLanePosition("fast")  # 10 m, it needs 48 m at 12 m/s
+    assert leader("me")[0] == "fast" and leader("fast") == ("", math.inf)
+    v.setSignals("waiting", BLINKER[-1])  # to its right: away from lane 1
+    assert leader("fast") == ("", math.inf)
+    v.setSignals("waiting", BLINKER[1])  # into lane 1
+    assert leader("fast") == ("", math.inf) and fast_gap < 12.0 ** 2 / (2 * COOPERATE_DECEL)
+    v.remove("fast")
+    wide_backend.step()
+    v.setSignals("waiting", BLINKER[1])
+    found, gap = leader("me")
+    assert found == "waiting" and gap == pytest.approx(70.0 - 5.0 - 40.0, abs=0.01)
+    v.setSignals("waiting", 0)
+    assert leader("me") == ("", math.inf)
+    v.setSignals("waiting", BLINKER[1] | BLINKER[-1])  # SUMO's hazard lights at a stop
+    assert leader("me") == ("", math.inf)
+    v.setSignals("waiting", BLINKER[1])
+    v.setSpeed("waiting", 10.0)
+    for _ in range(10):
+        wide_backend.step()
+        v.setSignals("waiting", BLINKER[1])
+    assert v.getSpeed("waiting") >= COOPERATE_SPEED and leader("me") == ("", math.inf)
 
 
 @pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])

@@ -97,6 +97,15 @@ CONTEST_MARGIN = 5.0
 # drove into cars that stood or crept across the line mid lane change, unseen (penetration
 # study, share 1.0, density 120, seed 2: bg346 into bg83 on C3s4 at 281.5 s, bg83 0.6 m over)
 INTRUSION = 0.1
+# A car standing or crawling ahead on a lane beside (slower than COOPERATE_SPEED, m/s) that
+# shows by its blinker it is changing into the vehicle's lane is a leader too, while the
+# vehicle can stop behind it braking no harder than COOPERATE_DECEL (m/s^2): it is let in,
+# as SUMO's cooperative drivers let in a blocked car (lcCooperative). Driven by gaps alone,
+# fleet cars never let one in: a fleet car waiting on Dne6 for a gap to the right stood
+# there beside a stream of fleet cars, the queue behind it back into d7, until the run
+# ended stuck (penetration study, share 1.0, density 120, seed 4, from 377 s)
+COOPERATE_SPEED = 2.0
+COOPERATE_DECEL = 1.5
 
 
 def gap_behind_follower(gap: float, own_length: float, follower_length: float) -> float:
@@ -222,9 +231,10 @@ class SumoBackend(Protocol):
     def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
         """The lanes left and right of the vehicle's lane on its edge (none in junctions)."""
 
-    def indicate(self, vehicle_id: str, side: int) -> None:
+    def indicate(self, vehicle_id: str, side: int, waiting: bool = False) -> None:
         """Show a lane change under way to the left (+1) or the right (-1) by the
-        vehicle's blinker, or none (0: SUMO's own signals again); called at every step."""
+        vehicle's blinker, or one it ``waiting`` for a gap to make, or none (0: SUMO's own
+        signals again); called at every step."""
 
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
@@ -269,6 +279,7 @@ class ApiBackend:
         self._routes: dict[str, _OwnRoute] = {}  # of the vehicles taken control of
         self._min_gaps: dict[str, float] = {}  # of the vehicles asked about
         self._indicated: dict[str, int] = {}  # the side each vehicle's blinker shows
+        self._waiting: set[str] = set()  # ... for a change not begun yet (``indicate``)
         self._lane_lengths: dict[str, float] = {}  # m
         self._lane_widths: dict[str, float] = {}  # m
         self._lane_counts: dict[str, int] = {}  # per edge
@@ -454,10 +465,10 @@ class ApiBackend:
     def surroundings(self, vehicle_id: str, look_ahead: float, change_side: int = 0,
                      followers: bool = True) -> Surroundings:
         """Leader (SUMO's, or a nearer car ahead on a lane beside with its body over the
-        line into the vehicle's lane: ``_intruding_leader``) and, when ``change_side`` is +1
-        (left) or -1 (right), the nearest leader on that neighbouring lane (its gap is
-        negative when alongside; with ``followers``, a follower there may be it:
-        ``_target_lane_constraint``)."""
+        line into the vehicle's lane or waiting to change into it: ``_leader_beside``)
+        and, when ``change_side`` is +1 (left) or -1 (right), the nearest leader on that
+        neighbouring lane (its gap is negative when alongside; with ``followers``, a
+        follower there may be it: ``_target_lane_constraint``)."""
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
         leader_id, gap, leader_speed = "", float("inf"), 0.0
@@ -471,7 +482,7 @@ class ApiBackend:
         if index >= 0:
             intruding = (self._intruding_beyond(vehicle_id, lane_id, min(gap, look_ahead))
                          if edge.startswith(":") else
-                         self._intruding_leader(vehicle_id, edge, index, min(gap, look_ahead)))
+                         self._leader_beside(vehicle_id, edge, index, min(gap, look_ahead)))
             if intruding is not None:
                 leader_id, gap, leader_speed = intruding
         lateral_offset = float(v.getLateralLanePosition(vehicle_id))
@@ -486,14 +497,16 @@ class ApiBackend:
             side_gap=side_gap, side_speed=side_speed,
         )
 
-    def _intruding_leader(self, vehicle_id: str, edge: str, index: int,
-                          within: float) -> tuple[str, float, float] | None:
+    def _leader_beside(self, vehicle_id: str, edge: str, index: int,
+                       within: float) -> tuple[str, float, float] | None:
         """The nearest leader (getNeighbors) on the lanes beside lane ``index`` of ``edge``
         closer than ``within`` m whose body reaches INTRUSION m or more over the line into
-        that lane: (ID, gap [m] from the front bumper to its rear, speed [m/s]), or None."""
+        that lane, or that waits to change into it (COOPERATE_SPEED): (ID, gap [m] from the
+        front bumper to its rear, speed [m/s]), or None."""
         v = self.api.vehicle
         count = self._lane_count(edge)
         found = None
+        stopping = None  # m the vehicle needs to stop braking with COOPERATE_DECEL
         for side, mode in ((1, NEIGHBOUR_LEADERS_LEFT), (-1, NEIGHBOUR_LEADERS_RIGHT)):
             if not 0 <= index + side < count:
                 continue
@@ -501,19 +514,25 @@ class ApiBackend:
                 gap = float(dist) + self._min_gap(vehicle_id)
                 if not 0.0 < gap < within:
                     continue
+                speed = float(v.getSpeed(other))
                 if self._over_the_line(other, -side, float(v.getWidth(other)),
                                        v.getLaneID(other)) >= INTRUSION:
-                    found, within = (other, gap, float(v.getSpeed(other))), gap
+                    found, within = (other, gap, speed), gap
+                elif speed < COOPERATE_SPEED and self._shows_change(other, -side):
+                    if stopping is None:
+                        stopping = float(v.getSpeed(vehicle_id)) ** 2 / (2 * COOPERATE_DECEL)
+                    if gap - self._min_gap(vehicle_id) >= stopping:
+                        found, within = (other, gap, speed), gap
         return found
 
     def _intruding_beyond(self, vehicle_id: str, lane_id: str,
                           within: float) -> tuple[str, float, float] | None:
-        """From internal lane ``lane_id``: as ``_intruding_leader``, on the lanes beside the
-        lane it leads to out of the junction (getNeighbors finds none from inside a
-        junction). A fleet car stood at the start of Dne12 with its body 0.36 m over the
-        line into lane 1, and the ego, coming out of the junction onto lane 1, saw it only
-        there, 1.8 m ahead, and stopped hard (penetration study, share 1.0, density 120,
-        seed 1, 427.0 s)."""
+        """From internal lane ``lane_id``: as ``_leader_beside`` for bodies over the line,
+        on the lanes beside the lane it leads to out of the junction (getNeighbors finds
+        none from inside a junction). A fleet car stood at the start of Dne12 with its
+        body 0.36 m over the line into lane 1, and the ego, coming out of the junction onto
+        lane 1, saw it only there, 1.8 m ahead, and stopped hard (penetration study, share
+        1.0, density 120, seed 1, 427.0 s)."""
         if lane_id not in self._after_junction:
             self._after_junction[lane_id] = self._lane_after(lane_id)
         ahead = self._after_junction[lane_id]
@@ -643,21 +662,32 @@ class ApiBackend:
         """Whether a vehicle on the lane ``beyond_id`` alongside the vehicle (on
         ``lane_id``; see CONTEST_MARGIN) shows a change to the side ``towards`` by its
         blinker (SUMO's drivers' when they want to change, ours while a change is under
-        way: ``indicate``)."""
+        way, not while one waits for its gap: ``indicate``; two waiting alongside, each
+        would hold the other back)."""
         beyond = self.lane_vehicles(beyond_id)
         if not beyond:
             return False
         me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
         if me is None:
             return False
-        bit = BLINKER[towards]
         return any(abs(other.to_lane_end - me.to_lane_end) < me.length + other.length
-                   + CONTEST_MARGIN and int(self.api.vehicle.getSignals(other.vehicle_id)) & bit
-                   for other in beyond)
+                   + CONTEST_MARGIN and other.vehicle_id not in self._waiting
+                   and self._shows_change(other.vehicle_id, towards) for other in beyond)
 
-    def indicate(self, vehicle_id: str, side: int) -> None:
-        """Set anew at every step while a change is under way: SUMO's step after the next
-        switches a blinker set by setSignals off again."""
+    def _shows_change(self, vehicle_id: str, towards: int) -> bool:
+        """The vehicle's blinker shows a change to the side ``towards`` (+1: left): that
+        blinker alone; both are SUMO's hazard lights of a stopped car, as at a ``<stop>``
+        (a car let in so stood behind one for good)."""
+        signals = int(self.api.vehicle.getSignals(vehicle_id))
+        return bool(signals & BLINKER[towards]) and not signals & BLINKER[-towards]
+
+    def indicate(self, vehicle_id: str, side: int, waiting: bool = False) -> None:
+        """Set anew at every step while a change is under way or waited for: SUMO's step
+        after the next switches a blinker set by setSignals off again."""
+        if waiting:
+            self._waiting.add(vehicle_id)
+        else:
+            self._waiting.discard(vehicle_id)
         if not side and not self._indicated.get(vehicle_id, 0):
             return
         self._indicated[vehicle_id] = side
