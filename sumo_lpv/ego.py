@@ -368,7 +368,8 @@ class EgoDriver(Ego):
                               front)
             side = self._change_side if self.path is path else self._side_of_lane_change(
                 sur.edge, sur.lane_index, *self.path.label(s))
-            waiting = 0 if side else self._waiting_side(sur.edge, sur.lane_index)
+            waiting = 0 if side else self.lanes.waiting_side(self.path, sur.edge,
+                                                             sur.lane_index, s)
             # at once: for the cars placed next
             self.backend.indicate(self.vehicle_id, side or waiting, bool(waiting))
         return self._record(rows or [], distance, light, sur,
@@ -488,17 +489,6 @@ class EgoDriver(Ego):
             if queue_room(on_lanes[index], to_end, self.backend.lane_vehicles(next_lane),
                           length, min_gap) < FULL_ROOM), queue_gap(on_lanes[lane], to_end,
                                                                      min_gap)
-
-    def _waiting_side(self, edge: str, lane: int) -> int:
-        """+1 / -1 while the car keeps ``lane`` of ``edge`` (SUMO's) for a planned change
-        to the left / right (``LanePlan.pending``), shown by its blinker as SUMO's drivers
-        show a change they want to make, and cars driven so let it in
-        (``sumo.backend.COOPERATE_SPEED``); else 0."""
-        planned = (self.lanes.pending(self.path, edge, lane, self.s)
-                   if self.lanes is not None else None)
-        if planned is None or lane != planned.lane:
-            return 0
-        return 1 if planned.target > planned.lane else -1
 
     def _side_of_lane_change(self, edge: str, lane: int, path_edge: str,
                              path_lane: int) -> int:

@@ -400,8 +400,7 @@ class LanePlan:
             self._on, self.chooser.wants = (edge, lane), False
         planned = self.pending(path, edge, lane, s)
         self._waits = planned is not None and slow_lane(own)
-        early = s - begin < START_MARGIN
-        if early and (planned is None or planned.wait_at - begin >= START_MARGIN):
+        if not _may_begin(s, begin, planned):
             return None
         if planned is not None:
             beside = next((n for n in lanes if n.lane_index == planned.target), None)
@@ -425,6 +424,20 @@ class LanePlan:
         car back onto its first lane, and the fixed move was driven (seed 2: TTC 0.82 s)."""
         return next((c for c in self._changes_of(path) if self.route[c.k] == edge
                      and lane in (c.lane, c.target) and s <= c.wait_at + HOLD_MARGIN), None)
+
+    def waiting_side(self, path: ReferencePath, edge: str, lane: int, s: float) -> int:
+        """+1 / -1 while the ego (at arc length ``s`` [m] of ``path``, on ``lane`` of
+        ``edge``, SUMO's) keeps its lane for a planned change to the left / right where it
+        may begin it, else 0: what its blinker shows, as SUMO's drivers show a change they
+        want, and cars driven so let it in (``sumo.backend.COOPERATE_SPEED``). Not in an
+        edge's first START_MARGIN m unless its wait comes earlier: let in there, a car
+        standing in a queue could not take the gap."""
+        planned = self.pending(path, edge, lane, s)
+        k = self._index(edge)
+        if planned is None or lane != planned.lane or k is None or not _may_begin(
+                s, self._of(path)[0].get(k, (s, s))[0], planned):
+            return 0
+        return 1 if planned.target > planned.lane else -1
 
     def wait_at(self, path: ReferencePath, s: float, horizon: float, edge: str,
                 lane: int) -> float:
@@ -507,6 +520,14 @@ class LanePlan:
             self._k = self.route.index(edge, self._k)
             return self._k
         return None
+
+
+def _may_begin(s: float, begin: float, planned: PlannedChange | None) -> bool:
+    """A change may be begun at arc length ``s`` [m] of an edge the path enters at
+    ``begin`` [m]: past its first START_MARGIN m, or earlier where the ``planned``
+    change's wait comes earlier (module doc)."""
+    return s - begin >= START_MARGIN or (planned is not None
+                                         and planned.wait_at - begin < START_MARGIN)
 
 
 def _stretches(path: ReferencePath, route: list[str],

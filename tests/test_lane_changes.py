@@ -808,6 +808,41 @@ def test_two_cars_swapping_lanes_wait_apart_and_both_change(tmp_path, length):
         assert (rows[rows["vehicle_id"] == name]["edge"] == turn).any()
 
 
+@pytest.mark.parametrize("length", [150.0, 52.0])
+def test_a_car_blinks_for_its_planned_change_where_it_may_begin_it(tmp_path, length):
+    """On swap_lanes' BC the blinker shows each planned change (left from lane 0, right
+    from lane 1) while the car keeps its first lane up to its wait, but not in BC's
+    first START_MARGIN m where the wait lies beyond them (150 m); on the 52 m BC the
+    right-changer's wait lies within them, and it blinks from BC's start. None on the
+    target lane, past the wait, or on AB."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import path_shaping, reference_path
+    from sumo_lpv.lane_change import START_MARGIN, LanePlan
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.swap_lanes(tmp_path / "net", length))
+    params, planner = VehicleParams(), PlannerConfig()
+    for turn, first_lane, side in (("CD", 0, 1), ("CF", 1, -1)):
+        route = ["AB", "BC", turn]
+        path = reference_path(net, route, params, planner, first_lane=first_lane)
+        plan = LanePlan(net, route, "passenger", *path_shaping(params, planner), first_lane)
+        begin = next(s for s in np.arange(0.0, path.length, 0.05) if path.label(s)[0] == "BC")
+        wait = plan.wait_at(path, begin, 200.0, "BC", first_lane)
+        target = first_lane + side
+        assert plan.waiting_side(path, "AB", first_lane, begin - 5.0) == 0
+        early = begin + 1.0
+        assert plan.waiting_side(path, "BC", first_lane, early) == (
+            side if wait - begin < START_MARGIN else 0)
+        if wait - begin > START_MARGIN:
+            beyond = begin + START_MARGIN + 0.5  # the plan reads the edge every 0.5 m
+            assert plan.waiting_side(path, "BC", first_lane, beyond) == side
+        assert plan.waiting_side(path, "BC", first_lane, wait) == side
+        assert plan.waiting_side(path, "BC", target, wait) == 0
+        assert plan.waiting_side(path, "BC", first_lane, wait + 2.0 * HOLD_MARGIN) == 0
+
+
 def test_no_change_is_begun_in_the_first_metres_of_an_edge(tmp_path):
     """On left_turn_lane's 250 m AB, a standing leader ahead and lane 1 free: within
     START_MARGIN of AB's start, where SUMO inserts departing cars unseen by a body over
