@@ -440,9 +440,9 @@ class EgoDriver(Ego):
         assert self.lanes is not None and self.planner is not None
         self._room_stop = math.inf
         s_ref = max(float(self.planner.car[0]), self.s)
-        planned = self.lanes.pending(self.path, sur.edge, sur.lane_index, s_ref) is not None
+        planned = self.lanes.pending(self.path, sur.edge, sur.lane_index, s_ref)
         if sur.edge.startswith(":") or (
-                not planned and (sur.edge, sur.lane_index) != (path_edge, path_lane)):
+                planned is None and (sur.edge, sur.lane_index) != (path_edge, path_lane)):
             return
         limit = float(self.path.speed_limits[min(int(np.searchsorted(self.path.path.s, s_ref)),
                                                  len(self.path.speed_limits) - 1)])
@@ -452,8 +452,10 @@ class EgoDriver(Ego):
                   self.planner_config.min_gap, queue_gap=queue)
         if queued(own):
             self._room_stop = front + queue - own.min_gap - SWING_OUT_ROOM
-        lanes = self.backend.neighbour_lanes(self.vehicle_id) \
-            if planned or slow_lane(own) or sur.lane_index in full else []
+        lanes = []
+        if planned is not None or slow_lane(own) or sur.lane_index in full:
+            lanes = self.backend.neighbour_lanes(  # for a planned change, each lane it crosses
+                self.vehicle_id, len(planned.crossed()) if planned is not None else 1)
         path = self.lanes.change(now, self.path, s_ref, own, lanes, sur.edge, sur.lane_index,
                                  full)
         if path is not None:

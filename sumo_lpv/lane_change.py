@@ -49,8 +49,15 @@ gap never comes it waits there, in its lane, for one; while it waits it keeps SW
 to a slow leader. A change to the right waits SWAP_STAGGER m earlier than one to the left,
 so that two cars swapping lanes never wait alongside, each in the other's gap. No lateral
 move starts while a car is beside it on the target lane.
-Changes across two lanes at once, and those on edges too short to wait on (the short links
-of the Diagonal's junctions), keep the fixed move (with the planner's side constraint).
+A change across two lanes on an edge long enough (the only edge between a left turn onto
+its leftmost lane and a right turn from its rightmost one) is made the same way, as one
+move from where the ego is once the gaps on both lanes allow (``gaps_allow`` on each,
+``change_length`` per lane crossed): driven as the fixed move, it came whatever drove on
+the far lane, which the side constraint sees only once SUMO has the ego on the lane
+between (netgenerate's rand network of three lanes, seed 3, route seed 8: hit by a car
+overtaking on -254's lane 0 as it moved into it). Changes on edges too short to wait on
+(the short links of the Diagonal's junctions) keep the fixed move (with the planner's side
+constraint).
 Known weakness: stopped inside such a move, the ego stands across two lanes, and SUMO's
 drivers on the lane it moves into do not see it until SUMO has it on that lane
 (barcelona_grid, density 160, seed 1: stopped for the amber at the end of C6n6, a 16 m
@@ -138,9 +145,9 @@ WAIT_REAR_CLEARANCE = 0.5
 START_MARGIN = 20.0
 
 
-def change_length(speed: float) -> float:
-    """Length [m] of a lane change at ``speed`` [m/s]."""
-    return min(max(CHANGE_TIME * speed, MIN_CHANGE_LENGTH), MAX_CHANGE_LENGTH)
+def change_length(speed: float, lanes: int = 1) -> float:
+    """Length [m] of a lane change at ``speed`` [m/s] across ``lanes`` lanes."""
+    return min(max(CHANGE_TIME * speed, lanes * MIN_CHANGE_LENGTH), lanes * MAX_CHANGE_LENGTH)
 
 
 class Own(NamedTuple):
@@ -346,12 +353,17 @@ def _room_beside(room: Callable[[bool], np.ndarray], index: np.ndarray,
 
 
 class PlannedChange(NamedTuple):
-    """A single-lane change of the lane plan that the ego makes tactically (module doc)."""
+    """A change of the lane plan that the ego makes tactically (module doc)."""
 
     k: int  # index of its edge in the route
     lane: int  # SUMO lane index the path enters that edge by ...
     target: int  # ... and leaves it by
     wait_at: float  # m, arc length of the CoG on the path not to pass before the change
+
+    def crossed(self) -> range:
+        """The lanes it moves into, in order (the target last)."""
+        step = 1 if self.target > self.lane else -1
+        return range(self.lane + step, self.target + step, step)
 
 
 class LanePlan:
@@ -403,16 +415,22 @@ class LanePlan:
         if not _may_begin(s, begin, planned):
             return None
         if planned is not None:
-            beside = next((n for n in lanes if n.lane_index == planned.target), None)
+            crossed: list[NeighbourLane | None]
             if lane == planned.target:  # SUMO has it there already: its leader is that one
-                beside = NeighbourLane(0, lane, own.leader_gap, own.leader_speed, math.inf,
-                                       0.0)
-            if beside is None or not gaps_allow(own, beside, change_length(own.speed)):
+                crossed = [NeighbourLane(0, lane, own.leader_gap, own.leader_speed, math.inf,
+                                         0.0)]
+            else:  # each lane it moves into (None: not seen)
+                by_index = {n.lane_index: n for n in lanes}
+                crossed = [by_index.get(index) for index in planned.crossed()]
+            length = change_length(own.speed, len(crossed))
+            if not all(beside is not None and gaps_allow(own, beside, length)
+                       for beside in crossed):
                 return None
             self.planned_changes += 1
-            return self._changed(path, s, k, planned.target, own.speed)
+            return self._changed(path, s, k, planned.target, length)
         target = self.chooser.choose(now, own, lanes, self._through[k], lane, full)
-        return None if target is None else self._changed(path, s, k, target, own.speed)
+        return None if target is None else self._changed(path, s, k, target,
+                                                         change_length(own.speed))
 
     def pending(self, path: ReferencePath, edge: str, lane: int,
                 s: float) -> PlannedChange | None:
@@ -453,13 +471,13 @@ class LanePlan:
         return math.inf
 
     def _changed(self, path: ReferencePath, s: float, k: int, target: int,
-                 speed: float) -> ReferencePath:
-        """``path`` changed at ``s`` [m] (on route edge ``k``, at ``speed`` [m/s]) into
+                 length: float) -> ReferencePath:
+        """``path`` changed at ``s`` [m] (on route edge ``k``, over ``length`` m) into
         lane ``target`` and the plan of the rest of the route from there."""
         centre = route_centerline(self.net, self.route[k:], self.vclass, first_lane=target)
         self._plan_from = k
         self._plan = choose_lanes(self.net, self.route[k:], self.vclass, first_lane=target)
-        return changed_path(path, s, change_length(speed), centre, self.smoothing,
+        return changed_path(path, s, length, centre, self.smoothing,
                             self.max_curvature)
 
     def _of(self, path: ReferencePath) -> tuple[dict[int, tuple[float, float]],
@@ -476,18 +494,20 @@ class LanePlan:
 
     def _tactical_changes(self, stretches: dict[int, tuple[float, float]]
                           ) -> list[PlannedChange]:
-        """The single-lane changes of the plan with room to wait before them (module doc),
-        ``stretches``: where the path runs on each route edge."""
+        """The changes of the plan with room to wait before them and to make them from a
+        standstill after (module doc), ``stretches``: where the path runs on each route
+        edge."""
         found = []
         for k, lanes in enumerate(self._plan, start=self._plan_from):
-            if abs(lanes[0] - lanes[1]) != 1 or k not in stretches or (
+            count = abs(lanes[0] - lanes[1])
+            if not count or k not in stretches or (
                     k and is_turnaround(self.net, self.route[k - 1], self.route[k],
                                         self.vclass)):
                 continue
             start = planned_change_start(self.net, self.route[k], lanes)
             begin, end = stretches[k]
             if start < HOLD_MIN or end - (begin + start - HOLD_MARGIN) < (
-                    MIN_CHANGE_LENGTH + EDGE_MARGIN + HOLD_MARGIN):
+                    change_length(0.0, count) + EDGE_MARGIN + HOLD_MARGIN):
                 continue
             if lanes[1] < lanes[0]:  # to the right: SWAP_STAGGER earlier
                 start = max(start - SWAP_STAGGER, HOLD_MIN)

@@ -275,3 +275,25 @@ def swap_lanes(folder: Path, length: float = 150.0) -> Path:
              '<edge id="CF" from="C" to="F" numLanes="1" speed="13.89"/>\n'
              '<edge id="GH" from="G" to="H" numLanes="1" speed="13.89"/>')
     return _netconvert(folder, "swap_lanes", nodes, edges, "--no-turnarounds", "true")
+
+
+def two_lane_move(folder: Path) -> Path:
+    """A one-lane road A->B (150 m) joins the three-lane B->C (150 m) on its lane 2 only;
+    at C a one-lane road right to D (from lane 0 only, 150 m) and a two-lane one straight on
+    to E (from lanes 1 and 2): A->B->C->D crosses two lanes on BC, as the only edge
+    between a left turn onto the leftmost lane and a right turn from the rightmost one
+    (netgenerate's rand networks, three lanes, seed 3: -283 -> -254 -> -211)."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 150, 0), ("C", 300, 0), ("D", 300, -150),
+                       ("E", 450, 0)))
+    edges = "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"/>'
+                      for a, b, n in (("A", "B", 1), ("B", "C", 3), ("C", "D", 1),
+                                      ("C", "E", 2)))
+    (folder / "two_lane_move.con.xml").parent.mkdir(parents=True, exist_ok=True)
+    (folder / "two_lane_move.con.xml").write_text(
+        "<connections>\n" + "".join(
+            f'<connection from="{a}" to="{b}" fromLane="{i}" toLane="{j}"/>\n'
+            for a, b, i, j in (("AB", "BC", 0, 2), ("BC", "CD", 0, 0), ("BC", "CE", 1, 0),
+                               ("BC", "CE", 2, 1))) + "</connections>\n")
+    return _netconvert(folder, "two_lane_move", nodes, edges, "--no-turnarounds", "true",
+                       "--connection-files", "two_lane_move.con.xml")

@@ -671,11 +671,28 @@ def test_a_lane_leading_into_a_full_standing_queue_is_left_before_the_junction(n
     assert summary["rmse_lat_m"] < 0.05
 
 
+# a vType of 5 m cars that never change lane ({0}: its ID)
+_LANE_KEEPER = ('<vType id="{0}" length="5" maxSpeed="13.89" accel="2" lcStrategic="0" '
+                'lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>')
+
+
+def _drive_abcd(net, cars: str, tmp_path) -> tuple[dict, pd.DataFrame]:
+    """The ego along AB, BC, CD of ``net`` for 80 s among ``cars`` (route file elements):
+    its summary and trajectory."""
+    routes = tmp_path / "cars.rou.xml"
+    routes.write_text(f"<routes>\n{cars}</routes>\n")
+    scenario = load_scenario(net, {
+        "output": {"plots": False}, "density": 0.0, "duration": 80.0, "stuck_after": 30.0,
+        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"]}})
+    summary = execute(scenario, tmp_path / "run").summary
+    return summary, pd.read_csv(tmp_path / "run" / "trajectory.csv")
+
+
 def _alongside(first: int) -> str:
     """Three cars on the bus lane AB_1, on into BC_1 and left at C, that keep their lane:
     one each second from ``first`` s, at the speed limit."""
-    return ('<vType id="alongside" vClass="bus" length="5" maxSpeed="13.89" accel="2" '
-            'lcStrategic="0" lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>\n' + "".join(
+    return (_LANE_KEEPER.format("alongside").replace("<vType ", '<vType vClass="bus" ')
+            + "\n" + "".join(
                 f'<vehicle id="beside{t}" type="alongside" depart="{t}" departLane="1" '
                 f'departSpeed="max"><route edges="AB BC CD"/></vehicle>\n'
                 for t in range(first, first + 3)))
@@ -692,16 +709,10 @@ def test_a_planned_change_with_cars_alongside_on_the_target_lane_is_made_behind_
     of them, the turn made."""
     import sumo_networks
 
-    net = sumo_networks.turn_lane_beside_bus_lane(tmp_path / "net")
-    routes = tmp_path / "alongside.rou.xml"
-    routes.write_text(f"<routes>\n{_alongside(first)}</routes>\n")
-    scenario = load_scenario(net, {
-        "output": {"plots": False}, "density": 0.0, "duration": 80.0, "stuck_after": 30.0,
-        "routes": [str(routes)], "ego": {"route": ["AB", "BC", "CD"]}})
-    summary = execute(scenario, tmp_path / "run").summary
+    summary, log = _drive_abcd(
+        sumo_networks.turn_lane_beside_bus_lane(tmp_path / "net"), _alongside(first), tmp_path)
     assert summary["status"] == "completed" and summary["collisions"] == 0
     assert summary["lane_changes"] == 1 and summary["ssm_serious_conflicts"] == 0
-    log = pd.read_csv(tmp_path / "run" / "trajectory.csv")
     changed = log[(log.edge == "BC") & (log.lane == 1)].iloc[0]
     # the first row on the target lane: behind the last car beside it, at a safe gap
     assert changed.leader_id == f"beside{first + 2}" and changed.leader_gap_m > 2.5
@@ -870,3 +881,93 @@ def test_no_change_is_begun_in_the_first_metres_of_an_edge(tmp_path):
     assert not any(changes(0.5 * START_MARGIN))
     assert any(changes(START_MARGIN + 1.0))
 
+
+
+def test_the_lanes_two_over_have_their_nearest_leader_and_follower(wide_backend):
+    """Three lanes, a car on lane 0: asked for the lanes two over, lane 2 has the nearest
+    car ahead (front to its rear) and behind (front to the car's rear) by their places
+    along the lane; one alongside is a leader with a negative gap. The lane beside is
+    SUMO's getNeighbors' as before, and lanes two over come only when asked for."""
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, lane, pos in (("me", 0, 60.0), ("ahead", 2, 90.0), ("far_ahead", 2, 150.0),
+                           ("behind", 2, 40.0), ("far_behind", 2, 10.0), ("left", 1, 80.0)):
+        v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed="0")
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, 0.0)
+    wide_backend.step()
+    wide_backend.refresh()
+    assert [n.lane_index for n in wide_backend.neighbour_lanes("me")] == [1]
+    beside, over = wide_backend.neighbour_lanes("me", 2)
+    assert (beside.side, beside.lane_index, over.side, over.lane_index) == (1, 1, 1, 2)
+    assert beside.leader_gap == pytest.approx(80.0 - 5.0 - 60.0, abs=0.01)
+    assert beside.follower_gap == math.inf
+    assert over.leader_gap == pytest.approx(90.0 - 5.0 - 60.0, abs=0.01)
+    assert over.follower_gap == pytest.approx(60.0 - 5.0 - 40.0, abs=0.01)
+    v.moveTo("ahead", "AB_2", 62.0)  # alongside
+    wide_backend.step()
+    wide_backend.refresh()
+    assert wide_backend.neighbour_lanes("me", 2)[1].leader_gap == pytest.approx(-3.0, abs=0.01)
+
+
+def _two_lane_move_plan(tmp_path):
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import path_shaping, reference_path
+    from sumo_lpv.lane_change import LanePlan
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.two_lane_move(tmp_path / "net"))
+    route = ["AB", "BC", "CD"]
+    params, planner = VehicleParams(), PlannerConfig()
+    path = reference_path(net, route, params, planner)
+    return path, LanePlan(net, route, "passenger", *path_shaping(params, planner))
+
+
+def test_a_planned_change_across_two_lanes_is_made_when_both_lanes_allow(tmp_path):
+    """On two_lane_move's 150 m BC the plan crosses from lane 2 to lane 0: a planned
+    change to wait for, across lanes 1 and 0; not made while a fast car comes close behind
+    on lane 0 (the far lane) or on lane 1, made when both are free, the path then on lane
+    0 before C."""
+    path, plan = _two_lane_move_plan(tmp_path)
+    begin = next(s for s in np.arange(0.0, path.length, 0.05) if path.label(s)[0] == "BC")
+    s = begin + 25.0
+    planned = plan.pending(path, "BC", 2, s)
+    assert planned is not None and (planned.lane, planned.target) == (2, 0)
+    assert list(planned.crossed()) == [1, 0]
+    assert begin + 25.0 < planned.wait_at < begin + 60.0
+    own = Own(8.0, 13.89, math.inf, 0.0, math.inf, 2.5)
+    free = [NeighbourLane(-1, 1, math.inf, 0.0, math.inf, 0.0),
+            NeighbourLane(-1, 0, math.inf, 0.0, math.inf, 0.0)]
+    for blocked in (0, 1):
+        lanes = list(free)
+        lanes[blocked] = lanes[blocked]._replace(follower_gap=8.0, follower_speed=13.0)
+        assert plan.change(0.0, path, s, own, lanes, "BC", 2) is None
+    assert plan.change(0.0, path, s, own, free[:1], "BC", 2) is None  # lane 0 not seen
+    changed = plan.change(0.0, path, s, own, free, "BC", 2)
+    assert changed is not None and plan.planned_changes == 1
+    end = next(s for s in np.arange(path.length, 0.0, -0.05) if changed.label(s)[0] == "BC")
+    assert changed.label(end) == ("BC", 0)
+
+
+# s: the first of three cars on BC_0 comes alongside as the ego crosses lane 1 (main
+# before: 16 s, a collision, the fixed move carried the ego into lane 0 in front of one;
+# 14 s, a serious SSM conflict)
+@pytest.mark.parametrize("first", [14, 16])
+def test_a_two_lane_change_is_made_behind_the_cars_on_the_far_lane(tmp_path, first):
+    """The ego's route crosses two lanes on two_lane_move's BC for the right turn at C;
+    three cars drive on BC's lane 0 at the speed limit, keeping their lane. The ego waits
+    in lane 2 until lanes 1 and 0 are free and changes behind the last of them: no
+    collision, no serious conflict, the turn made."""
+    import sumo_networks
+
+    cars = (f'{_LANE_KEEPER.format("far")}\n' + "".join(
+        f'<vehicle id="far{k}" type="far" depart="{first + k}" departLane="0" '
+        f'departSpeed="max"><route edges="BC CD"/></vehicle>\n' for k in range(3)))
+    summary, log = _drive_abcd(sumo_networks.two_lane_move(tmp_path / "net"), cars, tmp_path)
+    assert summary["status"] == "completed" and summary["collisions"] == 0
+    assert summary["planned_lane_changes"] == 1 and summary["ssm_serious_conflicts"] == 0
+    changed = log[(log.edge == "BC") & (log.lane == 0)].iloc[0]
+    assert changed.leader_id == "far2" and changed.leader_gap_m > 2.5
+    assert (log.edge == "CD").any()

@@ -228,8 +228,9 @@ class SumoBackend(Protocol):
         """False when none of the lanes holds a vehicle now, known without asking about
         each (``index_lanes``); True otherwise."""
 
-    def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
-        """The lanes left and right of the vehicle's lane on its edge (none in junctions)."""
+    def neighbour_lanes(self, vehicle_id: str, reach: int = 1) -> list[NeighbourLane]:
+        """The lanes up to ``reach`` over left and right of the vehicle's lane on its edge
+        (none in junctions)."""
 
     def indicate(self, vehicle_id: str, side: int, waiting: bool = False) -> None:
         """Show a lane change under way to the left (+1) or the right (-1) by the
@@ -629,34 +630,65 @@ class ApiBackend:
                                                        float(v.getLength(other))), speed))
         return min(candidates) if candidates else (float("inf"), 0.0)
 
-    def neighbour_lanes(self, vehicle_id: str) -> list[NeighbourLane]:
-        """The lanes left and right of the vehicle's lane on its edge (none in junctions),
-        with the nearest leader and follower on each (getNeighbors: its distance is the
-        gap less the minimum gap of the one behind)."""
+    def neighbour_lanes(self, vehicle_id: str, reach: int = 1) -> list[NeighbourLane]:
+        """The lanes up to ``reach`` over left and right of the vehicle's lane on its edge
+        (none in junctions), with the nearest leader and follower on each: on the lanes
+        beside by getNeighbors (its distance is the gap less the minimum gap of the one
+        behind), farther over by the distance to the lane's end (``_nearest_on``)."""
         v = self.api.vehicle
-        edge, _, lane = v.getLaneID(vehicle_id).rpartition("_")
+        lane_id = v.getLaneID(vehicle_id)
+        edge, _, lane = lane_id.rpartition("_")
         if not lane or edge.startswith(":"):
             return []
         index, count = int(lane), int(self.api.edge.getLaneNumber(edge))
         lanes = []
         for side in (1, -1):
-            if not 0 <= index + side < count:
-                continue
-            ahead = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
-            leader = min(v.getNeighbors(vehicle_id, ahead), key=lambda n: n[1], default=None)
-            follower = min(v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]),
-                           key=lambda n: n[1], default=None)
-            lanes.append(NeighbourLane(
-                side, index + side,
-                float(leader[1]) + self._min_gap(vehicle_id) if leader else float("inf"),
+            for over in range(1, reach + 1):
+                beside = index + over * side
+                if not 0 <= beside < count:
+                    break
+                nearest = (self._nearest_beside(vehicle_id, side) if over == 1 else
+                           self._nearest_on(vehicle_id, lane_id, f"{edge}_{beside}"))
+                if nearest is None:
+                    break
+                lanes.append(NeighbourLane(
+                    side, beside, *nearest,
+                    0 <= beside + side < count and self._contested(
+                        vehicle_id, lane_id, f"{edge}_{beside + side}", -side)))
+        return lanes
+
+    def _nearest_beside(self, vehicle_id: str,
+                        side: int) -> tuple[float, float, float, float]:
+        """(leader gap [m], its speed [m/s], follower gap [m], its speed) on the lane beside
+        on ``side`` (getNeighbors; gaps inf: none)."""
+        v = self.api.vehicle
+        ahead = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
+        leader = min(v.getNeighbors(vehicle_id, ahead), key=lambda n: n[1], default=None)
+        follower = min(v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]),
+                       key=lambda n: n[1], default=None)
+        return (float(leader[1]) + self._min_gap(vehicle_id) if leader else float("inf"),
                 float(v.getSpeed(leader[0])) if leader else 0.0,
                 float(follower[1]) + float(v.getMinGap(follower[0])) if follower
                 else float("inf"),
-                float(v.getSpeed(follower[0])) if follower else 0.0,
-                0 <= index + 2 * side < count
-                and self._contested(vehicle_id, f"{edge}_{index}", f"{edge}_{index + 2 * side}",
-                                    -side)))
-        return lanes
+                float(v.getSpeed(follower[0])) if follower else 0.0)
+
+    def _nearest_on(self, vehicle_id: str, lane_id: str,
+                    other_id: str) -> tuple[float, float, float, float] | None:
+        """As ``_nearest_beside`` on lane ``other_id`` of the edge of the vehicle's
+        ``lane_id``, by the distances of the fronts to the lanes' end (the lanes of an edge
+        run side by side): a car alongside is a leader or follower with a negative gap.
+        None when SUMO does not list the vehicle on ``lane_id`` (not known, not free)."""
+        me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
+        if me is None:
+            return None
+        leader = follower = (float("inf"), 0.0)
+        for car in self.lane_vehicles(other_id):
+            if car.to_lane_end < me.to_lane_end:  # its front ahead of the vehicle's
+                leader = min(leader, (me.to_lane_end - car.to_lane_end - car.length, car.speed))
+            else:
+                follower = min(follower, (car.to_lane_end - me.to_lane_end - me.length,
+                                          car.speed))
+        return (*leader, *follower)
 
     def _contested(self, vehicle_id: str, lane_id: str, beyond_id: str, towards: int) -> bool:
         """Whether a vehicle on the lane ``beyond_id`` alongside the vehicle (on
