@@ -1,13 +1,14 @@
 """Parity with SUMO's own driver: ``python benchmarks/bench_parity.py [--routes N] [--jobs J]``.
 
-Generated networks (``netgenerate --rand`` and ``--spider`` with several seeds, turnarounds
-and dead ends left in as netgenerate makes them) and the shipped barcelona_grid: for each
-route (the random route of a seed) the LPV ego and SUMO's driver (``--controller sumo``) on
-the same network, seed and traffic. Per route: completed, collisions, red lights, time to
-complete, rows SUMO has the ego on no lane, the largest distance of the front bumper from
-the centre of the lane SUMO reports, how far the path leaves the lane centres; then the
-targets of issue 11 against the totals. A route refused at start (exit 2) is counted as
-refused, with the reason; each run is its own ``sumo-lpv run`` process.
+Generated networks (``netgenerate --rand`` with one, two and three lanes, ``--spider`` and
+``--grid`` with fringe edges, turnarounds and dead ends left in as netgenerate makes them)
+and the shipped barcelona_grid: for each route (the random route of a seed) the LPV ego
+and SUMO's driver (``--controller sumo``) on the same network, seed and traffic. Per
+route: completed, collisions, red lights, time to complete, rows SUMO has the ego on no
+lane, the largest distance of the front bumper from the centre of the lane SUMO reports,
+how far the path leaves the lane centres; then the targets of issue 11 against the totals.
+A route refused at start (exit 2) is counted as refused, with the reason; each run is its
+own ``sumo-lpv run`` process.
 """
 
 from __future__ import annotations
@@ -32,6 +33,10 @@ NETWORKS = {  # name: netgenerate arguments
     "rand1": ["--rand", "--seed", "1", "--rand.iterations", "60", "--rand.min-distance", "60"],
     "rand2": ["--rand", "--seed", "2", "--rand.iterations", "60", "--rand.min-distance", "60",
               "--default.lanenumber", "2"],
+    "rand3": ["--rand", "--seed", "3", "--rand.iterations", "80", "--rand.min-distance", "45",
+              "--rand.max-distance", "200", "--default.lanenumber", "3"],
+    "grid1": ["--grid", "--grid.number", "6", "--grid.length", "90", "--grid.attach-length",
+              "60", "--default.lanenumber", "2"],
     "spider1": ["--spider", "--seed", "1", "--spider.arm-number", "5",
                 "--spider.circle-number", "4", "--spider.space-radius", "80"],
     "spider2": ["--spider", "--seed", "2", "--spider.arm-number", "6",
