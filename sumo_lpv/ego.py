@@ -388,7 +388,8 @@ class EgoDriver(Ego):
         traffic = traffic._replace(leader_gap=sur.leader_gap - self._swing_out_room(sur))
         room_stop = self._room_stop - front + margin
         if room_stop < traffic.yield_distance:
-            return traffic._replace(yield_distance=room_stop, yield_tolerance=0.0)
+            return traffic._replace(yield_distance=room_stop, yield_tolerance=0.0,
+                                    yield_wait_only=False)
         return traffic
 
     def _swing_out_room(self, sur: Surroundings) -> float:
@@ -407,7 +408,8 @@ class EgoDriver(Ego):
         for a planned lane change's gap (``change_wait``, from ``_change_wait``), the nearer
         (the planner stops ``stop_line_margin`` before it: given that much further, the
         front bumper stops at the stop itself); a junction's stop with its STOP_TOLERANCE
-        (``junction.can_stop``), a lane change's wait without one."""
+        (``junction.can_stop``), a lane change's wait without one and as a stop the car
+        only waits at (``Traffic.yield_wait_only``)."""
         traffic = traffic_of(sur, light)
         front = self.s + self.front
         stop = math.inf
@@ -417,7 +419,7 @@ class EgoDriver(Ego):
         if at_junction < change_wait:
             return traffic._replace(yield_distance=at_junction,
                                     yield_tolerance=junction.STOP_TOLERANCE)
-        return traffic._replace(yield_distance=change_wait)
+        return traffic._replace(yield_distance=change_wait, yield_wait_only=True)
 
     def _change_wait(self, sur: Surroundings) -> float:
         """Metres from the front bumper to where the ego waits for a planned lane change's

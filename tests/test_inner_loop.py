@@ -196,3 +196,34 @@ def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():
         fronts.append(s + front)
     assert plant.x[3] < 0.05  # it stands ...
     assert max(fronts) < line  # ... before the line
+
+
+def test_a_lane_change_wait_is_braked_for_late_a_junction_stop_glided_to():
+    """At 12 m/s on a straight road, a stop 80 m ahead: the reference glides to a
+    junction's stop from there (``speed_profile.STOP_ENGAGE``), not to a lane change's
+    wait, which the gap may yet lift: it keeps its speed; held there, it still stands at
+    the wait, braking no harder than max_decel (no emergency braking)."""
+    n = 401
+    path = ReferencePath(np.column_stack([np.linspace(0.0, 400.0, n), np.zeros(n)]),
+                         np.full(n, 13.89), ("e",) * n, (0,) * n)
+    limits = planner_limits(PlannerConfig())
+    stop = 100.0  # m, where the stop is (the car's arc length taken as its front's)
+    for wait_only in (False, True):
+        planner = LocalPlanner(path, limits, None, 0.01, s0=20.0)
+        planner.car[:] = (20.0, 12.0, 0.0)
+        speeds, accels = [], []
+        for _ in range(300):  # 30 s, replanned every 0.1 s
+            s, v = float(planner.car[0]), float(planner.car[1])
+            planner.update(s, v, Traffic(yield_distance=stop - s, yield_wait_only=wait_only))
+            for _ in range(10):
+                planner.step()
+            speeds.append(float(planner.car[1]))
+            accels.append(float(planner.car[2]))
+        if wait_only:
+            assert speeds[9] > 11.95  # after 1 s
+        else:
+            assert speeds[9] < 11.6
+        assert speeds[-1] == 0.0
+        assert stop - limits.stop_line_margin - 0.5 <= planner.car[0] <= (
+            stop - limits.stop_line_margin + 1e-9)
+        assert min(accels) >= -limits.speed.max_decel - 1e-9

@@ -57,6 +57,12 @@ class Traffic(NamedTuple):
     # car up to junction.STOP_TOLERANCE past it as able to stop there (``junction.can_stop``),
     # so must the planner; a lane change's wait does not (0)
     yield_tolerance: float = 0.0
+    # that stop is a lane change's wait, where the car stands only if the gap does not come:
+    # it neither glides to it (``speed_profile.advance``) nor keeps WAIT_APPROACH_TIME to
+    # it, but brakes for it on the envelope. Glided to from 130 m off, the car slowed from
+    # 13.9 to 4.7 m/s into an edge whose target lane was free, and changed at once
+    # (netgenerate's grid, two lanes, route seed 5, D5 -> C5 -> B5)
+    yield_wait_only: bool = False
 
 
 class PlannerLimits(NamedTuple):
@@ -129,6 +135,7 @@ class Conditions(NamedTuple):
     decided: bool
     yield_distance: float
     yield_tolerance: float
+    yield_wait_only: bool
 
 
 @njit(cache=True)
@@ -153,13 +160,17 @@ def plan_target(plan, c):
             stops_for_light = True
             stop_at = min(stop_at, line)
     # a junction conflict where a priority foe comes: wait before it if braking can (up to
-    # yield_tolerance past it), approaching it slowly enough (WAIT_APPROACH_TIME)
+    # yield_tolerance past it), approaching it slowly enough (WAIT_APPROACH_TIME); a lane
+    # change's wait: a stop not glided to (``glide_at``: the stops it glides to)
     wait_area = np.inf
+    glide_at = stop_at
     if c.yield_distance < np.inf:
         line = c.s_ego + c.yield_distance - lim.stop_line_margin
         if v * v <= 2.0 * lim.emergency_decel * max(line - s + c.yield_tolerance, 1e-3):
             stop_at = min(stop_at, line)
-            wait_area = line + WAIT_AREA_GAP
+            if not c.yield_wait_only:
+                glide_at = min(glide_at, line)
+                wait_area = line + WAIT_AREA_GAP
     # leaders (ahead, and on the lane changed to, so the change merges behind them):
     # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
     followed = np.empty((2, 2))
@@ -171,28 +182,31 @@ def plan_target(plan, c):
             n += 1
             if speed < 0.1:
                 stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
+                glide_at = min(glide_at, c.s_ego + gap - lim.min_gap)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            followed[:n], 0.8 * lim.speed.max_decel,
                                            preview_time(lim.speed), wait_area)
     # emergency: the reference is already faster than the envelope allows here
     decel = lim.emergency_decel if v > v_here + 0.5 else lim.speed.max_decel
     target = plan.target
-    target[0], target[1], target[2], target[3] = v_env, a_env, stop_at, decel
+    target[0], target[1], target[2], target[3], target[4] = v_env, a_env, stop_at, decel, glide_at
     return stops_for_light
 
 
 @njit(cache=True, inline="always")
 def reference_car_step(car, target, s_grid, table, slip, limits, dt):
     """The reference of the car ``car`` (s [m], v [m/s], a [m/s^2]) now, then advance it
-    by ``dt`` towards ``target`` (v_env, a_env, stop position [m], braking limit [m/s^2])."""
+    by ``dt`` towards ``target`` (v_env, a_env, stop position [m], braking limit [m/s^2],
+    the position of the stop it glides to [m], at or beyond the stop)."""
     now = reference_point(s_grid, table, car[0], car[1], car[2], slip)
     car[0], car[1], car[2] = advance(car[0], car[1], car[2], target[0], target[1],
-                                     target[2] - car[0], limits, dt, target[3])
+                                     target[2] - car[0], limits, dt, target[3],
+                                     target[4] - car[0])
     return now
 
 
 _NO_CONDITIONS = Conditions(0.0, 0.0, np.inf, 0.0, np.inf, 0.0, np.inf, False, False, False,
-                            np.inf, 0.0)
+                            np.inf, 0.0, False)
 
 
 class LocalPlanner:
@@ -205,7 +219,7 @@ class LocalPlanner:
         self.slip = slip or NO_SLIP
         self.dt = dt
         self.car = np.array([s0, 0.0, 0.0])
-        self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel])
+        self.target = np.array([0.0, 0.0, np.inf, limits.speed.max_decel, np.inf])
         self._stop_for_light = ""  # light we decided to stop for
         self.follow(path)
 
@@ -228,7 +242,7 @@ class LocalPlanner:
             float(s_ego), float(v_ego), traffic.leader_gap, traffic.leader_speed,
             traffic.side_gap, traffic.side_speed, traffic.light_distance, state in ("r", "R"),
             state in ("y", "Y"), traffic.light_id == self._stop_for_light,
-            traffic.yield_distance, traffic.yield_tolerance))
+            traffic.yield_distance, traffic.yield_tolerance, traffic.yield_wait_only))
         self._stop_for_light = traffic.light_id if stops else ""
 
     def step(self) -> ReferencePoint:

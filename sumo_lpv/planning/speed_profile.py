@@ -65,13 +65,16 @@ STOP_ENGAGE = 0.25
 
 @njit(cache=True)
 def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: float,
-            limits: SpeedLimits, dt: float, decel: float) -> tuple[float, float, float]:
+            limits: SpeedLimits, dt: float, decel: float,
+            glide: float) -> tuple[float, float, float]:
     """One jerk-limited step of a reference that tracks an envelope; returns (s, v, a).
 
     a_des = a_env + speed_gain (v_env - v), with a_env (the envelope's own acceleration,
     read ahead by the caller) scaled by v / v_env when braking, since a car below the
-    envelope needs to brake less. When ``rest`` (m to a point where the car must stand) is
-    finite and the constant deceleration that stops exactly there, v^2 / (2 rest), exceeds
+    envelope needs to brake less. The car does not pass ``rest`` (m to a point where it
+    must stand). When ``glide`` (m to the point it glides to rest at: ``rest``, or farther
+    where the stop at ``rest`` may yet be lifted, as a lane change's wait) is finite and
+    the constant deceleration that stops exactly there, v^2 / (2 glide), exceeds
     ``STOP_ENGAGE`` of the braking limit, that deceleration is used instead (or less
     acceleration, never more), so the car glides to rest at the point instead of speeding
     towards it and braking late. ``decel`` [m/s^2] bounds the braking: ``limits.max_decel``,
@@ -84,8 +87,8 @@ def advance(s: float, v: float, a: float, v_env: float, a_env: float, rest: floa
     if a_env < 0.0 and v_env > 1e-3:
         a_env *= min(v / v_env, 1.0)
     a_des = a_env + limits.speed_gain * (v_env - v)
-    if rest > 1e-6 and v * v / (2.0 * rest) >= STOP_ENGAGE * limits.max_decel:
-        a_des = min(a_des, -v * v / (2.0 * rest))
+    if glide > 1e-6 and v * v / (2.0 * glide) >= STOP_ENGAGE * limits.max_decel:
+        a_des = min(a_des, -v * v / (2.0 * glide))
     a_des = min(max(a_des, -decel), limits.max_accel)
     step = (limits.max_jerk if decel <= limits.max_decel else limits.emergency_jerk) * dt
     a += min(max(a_des - a, -step), step)
@@ -176,7 +179,8 @@ def follow_envelope(
         if len(ss) > 10**7:
             raise RuntimeError("speed profile does not reach the end of the path")
         v_env, a_env = read_envelope(s_grid, v2, s, s + v * preview)
-        s, v, a = advance(s, v, a, v_env, a_env, end - s, limits, dt, limits.max_decel)
+        s, v, a = advance(s, v, a, v_env, a_env, end - s, limits, dt, limits.max_decel,
+                          end - s)
         s = min(s, end)
         if v == 0.0 and end - s < 0.05:
             stopped_for = max(stopped_for, 0.0) + dt
