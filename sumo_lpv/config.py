@@ -246,6 +246,9 @@ def _validate(s: Scenario, source: str) -> None:
     plant_controllers = [c for c in CONTROLLERS if c != "sumo"]
     need(s.fleet.controller in plant_controllers, "fleet.controller",
          f"one of {', '.join(plant_controllers)}", s.fleet.controller)
+    need(s.network.suffix != ".sumocfg", "network",
+         "a network (.net.xml): a .sumocfg goes in key 'sumocfg' (its network in 'network'), "
+         "or is run itself", str(s.network))
     need(s.network.is_file(), "network", "an existing .net.xml or .net.xml.gz file",
          str(s.network))
     for route in s.routes:

@@ -76,6 +76,10 @@ CASES: dict[str, tuple[Callable[[Ctx], list[str]], tuple[str, ...]]] = {
     "sumocfg without net-file": (
         lambda c: ["run", str(c.write("x.sumocfg", "<configuration><input/></configuration>"))],
         ("x.sumocfg", "net-file")),
+    "sumocfg as the network": (
+        lambda c: ["run", str(c.write(
+            "s.toml", f'network = "{c.write("x.sumocfg", "<configuration/>")}"\n'))],
+        ("s.toml", "'network'", "'sumocfg'")),
     "sumocfg key names a missing file": (
         lambda c: ["run", c.scenario(f'sumocfg = "{c.tmp / "gone.sumocfg"}"\n')],
         ("'sumocfg'", "gone.sumocfg")),
