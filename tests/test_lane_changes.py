@@ -910,6 +910,34 @@ def test_the_lanes_two_over_have_their_nearest_leader_and_follower(wide_backend)
     assert wide_backend.neighbour_lanes("me", 2)[1].leader_gap == pytest.approx(-3.0, abs=0.01)
 
 
+def test_a_car_coming_into_the_lane_two_over_from_the_edge_before_is_its_follower(
+        tmp_path):
+    """On two_lane_move a car on BC_0 (front 30 m in), one on AB 16 m before its end, whose
+    lane leads into BC_2: asked for the lanes two over, BC_2 has that one as its follower,
+    its front the rest of AB, the link through B and the car's place on BC from its rear."""
+    import sumo_networks
+
+    net = sumo_networks.two_lane_move(tmp_path / "net")
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(net), "--step-length", "0.1", "--no-step-log", "--no-warnings"])
+    try:
+        v = backend.api.vehicle
+        backend.api.route.add("bc", ["BC", "CD"])
+        backend.api.route.add("ab", ["AB", "BC", "CE"])
+        ab = float(backend.api.lane.getLength("AB_0"))
+        for vid, route, lane, pos in (("me", "bc", 0, 30.0), ("up", "ab", 0, ab - 16.0)):
+            v.add(vid, route, departLane=str(lane), departPos=str(pos), departSpeed="0")
+            v.setSpeed(vid, 0.0)
+        backend.step()
+        backend.refresh()
+        link = backend.api.lane.getLinks("AB_0")[0][7]
+        over = next(n for n in backend.neighbour_lanes("me", 2) if n.lane_index == 2)
+        assert over.follower_gap == pytest.approx(16.0 + link + (30.0 - 5.0), abs=0.05)
+        assert over.leader_gap == math.inf
+    finally:
+        backend.close()
+
+
 def _two_lane_move_plan(tmp_path):
     import sumo_networks
 

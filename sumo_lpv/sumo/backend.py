@@ -287,6 +287,9 @@ class ApiBackend:
         # per internal lane: the normal lane it leads to and the metres of internal lanes
         # after it on the way there (None: it leads nowhere)
         self._after_junction: dict[str, tuple[str, float] | None] = {}
+        # per normal lane: the normal lanes with a link into it and that link's length [m]
+        # (None: unread; ``_lanes_into``)
+        self._into: dict[str, list[tuple[str, float]]] | None = None
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -677,7 +680,10 @@ class ApiBackend:
         """As ``_nearest_beside`` on lane ``other_id`` of the edge of the vehicle's
         ``lane_id``, by the distances of the fronts to the lanes' end (the lanes of an edge
         run side by side): a car alongside is a leader or follower with a negative gap.
-        None when SUMO does not list the vehicle on ``lane_id`` (not known, not free)."""
+        Followers also on the lanes leading into ``other_id`` (``_lanes_into``), as
+        getNeighbors looks back across edges on the lane beside: near an edge's start, a
+        car coming on from the edge before would be no follower. None when SUMO does not
+        list the vehicle on ``lane_id`` (not known, not free)."""
         me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
         if me is None:
             return None
@@ -688,7 +694,22 @@ class ApiBackend:
             else:
                 follower = min(follower, (car.to_lane_end - me.to_lane_end - me.length,
                                           car.speed))
+        rear = float(self.api.lane.getLength(other_id)) - me.to_lane_end - me.length
+        for before, link in self._lanes_into(other_id):  # m from that lane's start
+            for car in self.lane_vehicles(before):
+                follower = min(follower, (car.to_lane_end + link + rear, car.speed))
         return (*leader, *follower)
+
+    def _lanes_into(self, lane_id: str) -> list[tuple[str, float]]:
+        """The normal lanes with a link into normal lane ``lane_id`` and the link's length
+        [m] (its internal lanes), from every lane's getLinks, read once."""
+        if self._into is None:
+            self._into = {}
+            for lane in self.api.lane.getIDList():
+                if not lane.startswith(":"):
+                    for link in self.api.lane.getLinks(lane):
+                        self._into.setdefault(link[0], []).append((lane, float(link[7])))
+        return self._into.get(lane_id, [])
 
     def _contested(self, vehicle_id: str, lane_id: str, beyond_id: str, towards: int) -> bool:
         """Whether a vehicle on the lane ``beyond_id`` alongside the vehicle (on
