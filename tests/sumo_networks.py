@@ -297,3 +297,17 @@ def two_lane_move(folder: Path) -> Path:
                                ("BC", "CE", 2, 1))) + "</connections>\n")
     return _netconvert(folder, "two_lane_move", nodes, edges, "--no-turnarounds", "true",
                        "--connection-files", "two_lane_move.con.xml")
+
+
+def turnaround_across(folder: Path) -> Path:
+    """Two-way roads of three lanes each way, A<->B (150 m) and B<->C (150 m), and one of
+    one lane each way B<->D (150 m, to the right): at the priority junction B SUMO's
+    turnaround (AB onto BA) is from AB's lane 2 only, and a car whose steering needs a
+    wider half circle turns round from a lane further right, across the lanes beside it
+    going straight on to C."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 150, 0), ("C", 300, 0), ("D", 150, -150)))
+    edges = "\n".join(f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"/>'
+                      for a, b, n in (("A", "B", 3), ("B", "A", 3), ("B", "C", 3),
+                                      ("C", "B", 3), ("B", "D", 1), ("D", "B", 1)))
+    return _netconvert(folder, "turnaround_across", nodes, edges)

@@ -96,6 +96,34 @@ def test_a_dead_end_turnaround_is_driven_when_wide_and_refused_when_narrow(nets,
     assert not (tmp_path / "n" / "summary.json").exists()  # refused before it started
 
 
+# s: when the first of three cars on each of AB's lanes 1 and 2 departs (main before: 5 s,
+# two collisions, the ego hit as it turned round across lane 2; 7 s, a serious conflict)
+@pytest.mark.parametrize("first", [5.0, 7.0])
+def test_a_turnaround_from_a_lane_further_right_yields_to_the_lanes_it_sweeps(tmp_path,
+                                                                             first):
+    """On turnaround_across the ego turns round at B from AB's lane 0 (its half circle;
+    SUMO's turnaround is from lane 2) while cars go straight on to C on lanes 1 and 2,
+    keeping their lanes: it waits for them (the links it sweeps across have priority) and
+    then turns round: no collision, no serious SSM conflict."""
+    import sumo_networks
+
+    from sumo_lpv.sumo.network import choose_lanes, read_net
+
+    net = sumo_networks.turnaround_across(tmp_path / "net")
+    assert choose_lanes(read_net(net), ["AB", "BA"], "passenger")[0] == (0, 0)
+    routes = tmp_path / "straight_on.rou.xml"
+    routes.write_text(
+        '<routes>\n<vType id="k" length="5" maxSpeed="13.89" accel="2" lcStrategic="0" '
+        'lcSpeedGain="0" lcKeepRight="0" lcCooperative="0"/>\n' + "".join(
+            f'<vehicle id="s{lane}_{k}" type="k" depart="{first + k}" departLane="{lane}" '
+            f'departSpeed="max"><route edges="AB BC"/></vehicle>\n'
+            for k in range(3) for lane in (1, 2)) + "</routes>\n")
+    summary, _ = run(net, tmp_path / "run", density=0.0, duration=80.0, stuck_after=30.0,
+                     routes=[str(routes)], ego={"route": ["AB", "BA"]})
+    assert summary["route_completed"] and summary["collisions"] == 0
+    assert summary["ssm_serious_conflicts"] == 0 and summary["junction_yielded"] >= 1
+
+
 @pytest.mark.parametrize("name", ["corner", "acute", "two_way"])  # 90, 135, 90 deg
 def test_at_a_sharp_corner_the_bumper_stays_within_2_m_of_its_lane(nets, tmp_path, name):
     summary, _ = run(nets[name], tmp_path / "run", density=0.0, duration=120.0,

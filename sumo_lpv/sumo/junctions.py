@@ -142,7 +142,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     body = ((x, y), (x + half_x, y + half_y), (x - half_x, y - half_y))
     s = path.path.s[k:j]
     conflicts = []
-    for foe, yields in links.foes_of(ego):
+    for foe, yields in links.foes_of(ego) + links.swept_by(ego, labels[k - 1][1]):
         conflict = _conflict(links.side(net, foe), yields, body, s, ego_width,
                              labels[j][0])
         if conflict is not None:
@@ -234,6 +234,24 @@ class _JunctionLinks:
                 if self._index[foe] >= 0 and foe.getViaLaneID()
                 and self.node.areFoes(me, self._index[foe]))
         return found
+
+    def swept_by(self, ego, index: int) -> tuple:
+        """(foe link, False) of each link with internal lanes that the path sweeps across
+        when it takes link ``ego`` from lane ``index`` of ego's edge rather than from ego's
+        own lane: the links leaving the lanes from beside ``index`` up to ego's lane, each
+        with priority over the path. A turnaround is driven from the lane whose half
+        circle the car's steering allows (``network.choose_lanes``), and SUMO's link from
+        the leftmost lane has none of them as foes: fleet cars turning round from lane 2
+        of Berlin's 318210354#0 swept across lanes 3-5 into cars coming on along them
+        (fleet share 0.5, seeds 1-8: ten collisions)."""
+        own = ego.getFromLane()
+        if index == own.getIndex():
+            return ()
+        step = 1 if own.getIndex() > index else -1
+        lanes = own.getEdge().getLanes()
+        known = {foe for foe, _ in self.foes_of(ego)}
+        return tuple((c, False) for i in range(index + step, own.getIndex() + step, step)
+                     for c in self.leaving(lanes[i]) if c is not ego and c not in known)
 
     def leaving(self, lane) -> list:
         """The links with internal lanes that leave ``lane``."""
