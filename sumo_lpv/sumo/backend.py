@@ -591,6 +591,13 @@ class ApiBackend:
             count = self._lane_counts[edge] = int(self.api.edge.getLaneNumber(edge))
         return count
 
+    def _lane_length(self, lane_id: str) -> float:
+        """The lane's length [m], read once."""
+        length = self._lane_lengths.get(lane_id)
+        if length is None:
+            length = self._lane_lengths[lane_id] = float(self.api.lane.getLength(lane_id))
+        return length
+
     def _lane_width(self, lane_id: str) -> float:
         """The lane's width [m], read once."""
         width = self._lane_widths.get(lane_id)
@@ -694,7 +701,7 @@ class ApiBackend:
             else:
                 follower = min(follower, (car.to_lane_end - me.to_lane_end - me.length,
                                           car.speed))
-        rear = float(self.api.lane.getLength(other_id)) - me.to_lane_end - me.length
+        rear = self._lane_length(other_id) - me.to_lane_end - me.length
         for before, link in self._lanes_into(other_id):  # m from that lane's start
             for car in self.lane_vehicles(before):
                 follower = min(follower, (car.to_lane_end + link + rear, car.speed))
@@ -776,9 +783,7 @@ class ApiBackend:
 
     def _read_lane(self, lane_id: str) -> list[LaneVehicle]:
         v = self.api.vehicle
-        length = self._lane_lengths.get(lane_id)
-        if length is None:
-            length = self._lane_lengths[lane_id] = float(self.api.lane.getLength(lane_id))
+        length = self._lane_length(lane_id)
         found = []
         for other in self.api.lane.getLastStepVehicleIDs(lane_id):
             route, k = v.getRoute(other), v.getRouteIndex(other)
