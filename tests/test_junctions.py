@@ -12,8 +12,10 @@ import pytest
 
 from sumo_lpv.config import load_scenario
 from sumo_lpv.planning.junction import (
+    COMMIT_TOLERANCE,
     GAP_MARGIN,
     KEEP_CLEAR,
+    STOP_TOLERANCE,
     WAIT_INSIDE,
     YIELD,
     Approach,
@@ -239,6 +241,36 @@ def test_creeping_onto_its_waiting_place_the_ego_still_waits_there():
     assert decide(creeping, approach, GO_PROFILE) == (inside, WAIT_INSIDE)
     rolling = creeping._replace(speed=3.0)  # this one cannot stop there any more
     assert decide(rolling, approach, GO_PROFILE).stop_at == math.inf
+
+
+def test_at_rest_past_its_waiting_place_within_the_commit_tolerance_the_ego_waits():
+    """Brought to rest by the planner at its STOP_TOLERANCE past the place, plus a
+    centimetre of tracking, the ego still waits there, with a foe coming; beyond
+    COMMIT_TOLERANCE it is committed."""
+    approach = Approach(entry=20.0, exit=40.0, areas=(Area(20.2, 30.0, (foe(30.0, 10.0),)),))
+    at_rest = STANDING._replace(front=20.0 + STOP_TOLERANCE + 0.01, speed=0.04)
+    assert decide(at_rest, approach, GO_PROFILE) == (20.0, YIELD)
+    beyond = at_rest._replace(front=20.0 + COMMIT_TOLERANCE + 0.01)
+    assert decide(beyond, approach, GO_PROFILE).stop_at == math.inf
+
+
+def test_into_a_merge_the_ego_goes_behind_a_foe_only_once_it_has_entered_the_area():
+    """A foe with priority 10 m before the area at the lane's speed leaves it long before
+    a standing ego could get there: a crossing is free behind it, a merge is not until
+    the foe has entered the area (SUMO orders cars on merging links by their distances
+    to the merge: the ego set off would be the foe's leader). A foe the ego goes well
+    ahead of leaves a merge free as it does a crossing."""
+    coming = foe(10.0, LANE_SPEED)
+    crossing = Area(20.0, 24.0, (coming,))
+    merge = crossing._replace(merge=True)
+    t_in, _ = ego_window(STANDING, crossing, GO_PROFILE)
+    assert foe_window(coming)[1] + GAP_MARGIN < t_in
+    assert area_free(STANDING, crossing, GO_PROFILE)
+    assert not area_free(STANDING, merge, GO_PROFILE)
+    entered = coming._replace(to_enter=-0.5, to_exit=coming.to_exit - 10.5)
+    assert area_free(STANDING, merge._replace(foes=(entered,)), GO_PROFILE)
+    far = foe(LANE_SPEED * 20.0, LANE_SPEED)
+    assert area_free(STANDING, merge._replace(foes=(far,)), GO_PROFILE)
 
 
 def test_keep_clear_waits_for_room_beyond_the_junction():

@@ -28,6 +28,17 @@ drove on, and they met at the crossing 1.9 s apart, TTC 0.88 s (barcelona_grid, 
 120, seed 8, g0, SUMO's drivers not seeing a moveToXY ego when their light turns green:
 eclipse-sumo/sumo issues 6140 and 6152).
 
+Into a merge (the foe's link leads onto the lane the ego's leads to), the ego goes behind a
+foe only once that foe has entered the area. SUMO orders two cars on links that merge by
+their distances to the merge, whatever their priority (its ``getLeader`` gives the one
+nearer as the other's leader), and a yielding car that set off at its stop line as a
+car with priority came on at 10 m/s, 1.4 s from the area, to follow it 1.5 s behind,
+became that car's leader the moment it was on its link: the car with priority braked
+hard inside the junction, then, once SUMO had it ahead again, drove on beside the one that
+had set off, which SUMO's ``getLeader`` never gave it as a leader, and they met where the
+links merge (Berlin with a fleet of share 0.5, seeds 3, 5 and 7: fleet cars turning left
+from 187123053#6 into the straight from -45875465.50 at 1906421964).
+
 Waiting places: the junction's entry (the stop line) and SUMO's internal stops on the ego's
 link (where a left turn waits for the oncoming traffic), each moved back to stand clear of
 the areas of the links that have priority over the ego; inside the areas of links that
@@ -78,6 +89,7 @@ FOE_MAX_DECEL = 4.0  # m/s^2: a braking yielding foe stops if it needs no more t
 FOE_BRAKING = -0.5  # m/s^2: a foe with less acceleration than this is braking
 SPOT_MARGIN = 0.5  # m between a waiting car and the conflict areas around it
 STOP_TOLERANCE = 0.3  # m a standing car may be past its waiting place (tracking)
+COMMIT_TOLERANCE = 2.0 * STOP_TOLERANCE  # m past it a car still counts as waiting there
 KEEP_CLEAR_SPEED = 2.0  # m/s: a leader slower than this beyond the junction is queued
 
 
@@ -104,11 +116,13 @@ class Foe(NamedTuple):
 
 
 class Area(NamedTuple):
-    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses."""
+    """A stretch [enter, exit] (m, ego path arc length) that a foe lane crosses, or merges
+    into (``merge``: the foe's link leads onto the lane the ego's leads to)."""
 
     enter: float
     exit: float
     foes: tuple[Foe, ...] = ()
+    merge: bool = False
 
 
 class Approach(NamedTuple):
@@ -201,7 +215,8 @@ def will_stop(foe: Foe, ego_arrival: float) -> bool:
 
 
 def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
-    """No counting foe occupies ``area`` within GAP_MARGIN of the ego's passage."""
+    """No counting foe occupies ``area`` within GAP_MARGIN of the ego's passage; into a
+    merge, a foe the ego would follow has entered the area (see the module doc)."""
     if not area.foes:
         return True
     t_in, t_out = ego_window(ego, area, go)
@@ -209,8 +224,11 @@ def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
         if will_stop(foe, t_in):
             continue
         f_in, f_out = foe_window(foe)
-        if not (t_out + GAP_MARGIN <= f_in or f_out + GAP_MARGIN <= t_in):
-            return False
+        if t_out + GAP_MARGIN <= f_in:
+            continue
+        if f_out + GAP_MARGIN <= t_in and not (area.merge and foe.to_enter > 0.0):
+            continue
+        return False
     return True
 
 
@@ -233,14 +251,19 @@ def waiting_spots(approach: Approach) -> list[float]:
 
 def can_stop(ego: Ego, at: float) -> bool:
     """The ego can stop its front bumper at ``at`` (m) with its braking limit, or up to
-    STOP_TOLERANCE m past it (the planner's own test for a junction's stop,
-    ``local_planner.plan_target`` with ``Traffic.yield_tolerance``). Without that tolerance
-    in the braking distance, a car creeping onto its waiting place at 0.15 m/s, a few
-    centimetres past it, counted as committed and set off into a busy area (barcelona_grid,
-    density 120, seeds 6 and 10, Stanley: hit at d12's left turn)."""
+    COMMIT_TOLERANCE m past it: twice the planner's STOP_TOLERANCE (the stop it is asked
+    for there, ``local_planner.plan_target`` with ``Traffic.yield_tolerance``). Without a
+    tolerance in the braking distance, a car creeping onto its waiting place at 0.15 m/s, a
+    few centimetres past it, counted as committed and set off into a busy area
+    (barcelona_grid, density 120, seeds 6 and 10, Stanley: hit at d12's left turn); with
+    the planner's own, a car the planner had brought to rest at its tolerance, 0.31 m past
+    the place with its tracking error, did so too: the ego, told to wait again at its
+    internal stop at Berlin's cluster 101333380 as a car coming on was no longer sure to
+    yield, and a fleet car that hit it there (fleet share 0.5, seed 7, with the merge rule of
+    the module doc)."""
     room = at - ego.front
-    return (room > -STOP_TOLERANCE
-            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * (room + STOP_TOLERANCE))
+    return (room > -COMMIT_TOLERANCE
+            and ego.speed * ego.speed <= 2.0 * ego.emergency_decel * (room + COMMIT_TOLERANCE))
 
 
 def from_internal_stops(approach: Approach) -> Approach:

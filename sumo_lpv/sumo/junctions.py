@@ -71,6 +71,7 @@ class Conflict(NamedTuple):
     signal: tuple[str, int] | None  # the foe link's (signal, link index)
     foe_yields: bool  # by the junction's response bits, signals aside
     lanes: frozenset[str]  # of the watches
+    merge: bool = False  # the foe link leads onto the lane the ego's link leads to
 
 
 class SharedStart(NamedTuple):
@@ -144,7 +145,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     conflicts = []
     for foe, yields in links.foes_of(ego) + links.swept_by(ego, labels[k - 1][1]):
         conflict = _conflict(links.side(net, foe), yields, body, s, ego_width,
-                             labels[j][0])
+                             labels[j][0], ego.getToLane().getID())
         if conflict is not None:
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
@@ -157,7 +158,7 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
                     frozenset(lane for link in shared for lane in link.lanes),
                     frozenset().union(*(c.lanes for c in conflicts)),
                     tuple(not c.foe_yields for c in conflicts),
-                    tuple(Area(c.enter, c.exit) for c in conflicts),
+                    tuple(Area(c.enter, c.exit, (), c.merge) for c in conflicts),
                     tuple(lane.getID() for lane in via_lanes(net, ego)),
                     (ego.getToLane().getID(), float(ego.getToLane().getLength())))
 
@@ -300,10 +301,10 @@ def _links(net, node) -> _JunctionLinks:
 
 
 def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.ndarray], ...],
-              s: np.ndarray, ego_width: float, out_edge: str) -> Conflict | None:
+              s: np.ndarray, ego_width: float, out_edge: str, out_lane: str) -> Conflict | None:
     """The foe link's area on the path, if it comes near it: ``body``, the path's points
     (x, y [m]; arc lengths ``s``, m) and its body's edges beside them (module doc);
-    ``out_edge``: the edge the path leaves the junction on."""
+    ``out_edge``, ``out_lane``: the edge and lane the path leaves the junction on."""
     (x, y), *edges = body
     along, distance = nearest_on_polyline(x, y, *foe.link.line)
     near = distance < 0.5 * (ego_width + foe.link.width)
@@ -326,7 +327,7 @@ def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.
                              - foe.outgoing_length, (), None, True))
     return Conflict(float(s[near].min()), float(s[near].max()), foe_exit - foe_enter,
                     tuple(watches), foe.lane_speed, foe.signal, foe_yields,
-                    frozenset(watch.lane for watch in watches))
+                    frozenset(watch.lane for watch in watches), foe.outgoing == out_lane)
 
 
 def _feeders(net, lane) -> tuple[_Feeder, ...]:
@@ -416,7 +417,7 @@ class JunctionObserver:
         """The crossing's areas with their foes now (leader rear, m path arc length)."""
         if self.backend.may_hold_vehicles(crossing.watched):
             ego_state = self._state(crossing.signal)
-            areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state))
+            areas = tuple(Area(c.enter, c.exit, self._foes(c, ego_state), c.merge)
                           for c in crossing.conflicts)
         else:
             areas = crossing.unwatched
