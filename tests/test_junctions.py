@@ -80,6 +80,35 @@ def test_a_crossing_foe_s_side_of_the_area_spans_the_ego_s_body(tmp_path):
     assert across.foe_length == pytest.approx(width, abs=0.1)
 
 
+def test_a_turnaround_s_areas_of_the_lanes_it_sweeps_begin_where_it_crosses_them(tmp_path):
+    """Turning round at B from AB's lane 0 (SUMO's turnaround is from lane 2), the path
+    leaves its lane at the junction's entry, 8 m before the lanes end, and crosses lanes 1
+    and 2 there: the areas of the links leaving those lanes begin where it crosses them,
+    before those links do, and a car on such a lane counts from there whatever its light
+    (past its line); the car waits at the entry, before them."""
+    import sumo_networks
+
+    from sumo_lpv.config import PlannerConfig
+    from sumo_lpv.ego import reference_path
+    from sumo_lpv.sumo.junctions import crossings
+    from sumo_lpv.sumo.network import read_net
+    from sumo_lpv.vehicle import VehicleParams
+
+    net = read_net(sumo_networks.turnaround_across(tmp_path))
+    path = reference_path(net, ["AB", "BA"], VehicleParams(), PlannerConfig())
+    (crossing,) = crossings(net, path, 1.8)
+    for lane in ("AB_1", "AB_2"):
+        (swept,) = [c for c in crossing.conflicts
+                    if any(w.lane == lane and w.then == ("BC",) for w in c.watches)]
+        (watch,) = [w for w in swept.watches if w.lane == lane]
+        assert watch.offset < 0.0 and watch.to_line is None  # begun before the lane's end
+        assert swept.enter > crossing.entry
+    approach = Approach(crossing.entry, crossing.exit, crossing.unwatched,
+                        priority=crossing.priority)
+    first = min(area.enter for area in crossing.unwatched)
+    assert waiting_spots(approach)[0] == crossing.entry < first
+
+
 GO_PROFILE = GoProfile(accel=2.0, slow_accel=1.0, cap=8.0)
 STANDING = Ego(front=0.0, speed=0.0, length=4.6, min_gap=2.5, emergency_decel=6.0)
 LANE_SPEED = 13.89  # m/s

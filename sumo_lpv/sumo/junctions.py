@@ -143,9 +143,10 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
     body = ((x, y), (x + half_x, y + half_y), (x - half_x, y - half_y))
     s = path.path.s[k:j]
     conflicts = []
-    for foe, yields in links.foes_of(ego) + links.swept_by(ego, labels[k - 1][1]):
-        conflict = _conflict(links.side(net, foe), yields, body, s, ego_width,
-                             labels[j][0], ego.getToLane().getID())
+    swept = links.swept_by(ego, labels[k - 1][1])
+    for foe, yields in links.foes_of(ego) + swept:
+        conflict = _conflict(links.side(net, foe, (foe, yields) in swept), yields, body, s,
+                             ego_width, labels[j][0], ego.getToLane().getID())
         if conflict is not None:
             conflicts.append(conflict)
     entry, exit_ = float(path.path.s[k - 1]), float(path.path.s[j])
@@ -164,9 +165,10 @@ def _crossing(net, path: ReferencePath, labels, k: int, j: int,
 
 
 class _LinkLine(NamedTuple):
-    """A link's internal lanes as one line: their IDs, where each ends along the line (m,
+    """A link's internal lanes as one line: their IDs, where each ends along the link (m,
     by SUMO's lane lengths, and by the drawn shapes), the line's vertices and points every
-    LINK_STEP m along it (x, y arrays, m)."""
+    LINK_STEP m along it (x, y arrays, m); the line may begin ``lead`` m before the link,
+    on its incoming lane (``_JunctionLinks.side``)."""
 
     lanes: tuple[str, ...]
     ends: tuple[float, ...]
@@ -174,6 +176,7 @@ class _LinkLine(NamedTuple):
     line: tuple[np.ndarray, np.ndarray]
     width: float  # m, of its first internal lane
     points: tuple[np.ndarray, np.ndarray]
+    lead: float = 0.0
 
 
 class _Feeder(NamedTuple):
@@ -274,16 +277,36 @@ class _JunctionLinks:
                 lanes[0].getWidth(), (points[:, 0].copy(), points[:, 1].copy()))
         return found
 
-    def side(self, net, foe) -> _FoeSide:
-        found = self._sides.get(foe)
+    def side(self, net, foe, from_lane: bool = False) -> _FoeSide:
+        """The foe link's ``_FoeSide``; with ``from_lane``, its line begins at the start of
+        its incoming lane, for a path that sweeps across that lane before the junction
+        (``swept_by``): a turnaround from lane 2 of Berlin's 318210354#0 leaves its lane
+        10 m before the lane's end and crosses lanes 3 and 4 there, before the links it
+        sweeps begin, and a car coming on along lane 4 hit it there (fleet share 0.5,
+        seeds 7 and 8)."""
+        found = self._sides.get((foe, from_lane))
         if found is None:
             incoming = foe.getFromLane()
-            found = self._sides[foe] = _FoeSide(
-                self.line(net, foe), incoming.getID(), incoming.getLength(),
+            line = self.line(net, foe)
+            if from_lane:
+                line = _led_by(line, incoming)
+            found = self._sides[(foe, from_lane)] = _FoeSide(
+                line, incoming.getID(), incoming.getLength(),
                 incoming.getEdge().getID(), foe.getTo().getID(), foe.getToLane().getID(),
                 foe.getToLane().getLength(), _feeders(net, incoming),
                 incoming.getSpeed(), _signal(foe))
         return found
+
+
+def _led_by(link: _LinkLine, lane) -> _LinkLine:
+    """``link``'s line with sumolib lane ``lane``'s shape before it."""
+    vertices = np.vstack([np.asarray(lane.getShape()), np.column_stack(link.line)])
+    line = shapely.LineString(vertices)
+    lead = shapely.LineString(lane.getShape()).length
+    points = shapely.get_coordinates(shapely.line_interpolate_point(
+        line, np.arange(0.0, line.length + LINK_STEP, LINK_STEP)))
+    return link._replace(line=(vertices[:, 0].copy(), vertices[:, 1].copy()),
+                         points=(points[:, 0].copy(), points[:, 1].copy()), lead=lead)
 
 
 # sumolib network -> {node: _JunctionLinks}: kept while the network lives (nothing in a
@@ -312,11 +335,13 @@ def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.
         return None
     reach = np.concatenate([along[near]] + [
         nearest_on_polyline(ex[near], ey[near], *foe.link.line)[0] for ex, ey in edges])
-    foe_enter, foe_exit = float(reach.min()), float(reach.max())
+    foe_enter, foe_exit = float(reach.min()) - foe.link.lead, float(reach.max()) - foe.link.lead
     last = foe.link.lanes[-1]
     watches = [Watch(lane, foe_enter - end, (), None, lane == last or end > foe_enter)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
-    watches.append(Watch(foe.incoming, foe_enter, (foe.to,)))
+    # an area begun on the incoming lane, before the stop line: a car's light does not keep
+    # it out of it (it counts as past its line)
+    watches.append(Watch(foe.incoming, foe_enter, (foe.to,), 0.0 if foe_enter >= 0.0 else None))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
     if foe.to == out_edge:  # the foe link leads onto the ego's edge beyond, as its lane
         # or one beside it: a car whose front has left the link for that lane may still
