@@ -137,7 +137,8 @@ def sumo_args(scenario: Scenario, routes: list[Path], links: Path | None = None,
     options = {"step-length": str(scenario.sumo.step_length), "seed": str(scenario.seed),
                "collision.action": scenario.sumo.collision_action,
                "collision.check-junctions": "true", "collision.mingap-factor": "0",
-               "no-step-log": "true", "no-warnings": "true"}
+               "no-step-log": "true", "no-warnings": "true", "verbose": "false",
+               "duration-log.statistics": "false"}
     extra = list(scenario.sumo.extra_args)
     if scenario.sumocfg is not None:
         options["end"] = str(begin + scenario.duration + scenario.sumo.step_length)

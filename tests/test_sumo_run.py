@@ -383,17 +383,21 @@ def test_traci_backend_runs_the_same_ego(networks, tmp_path):
 
 def test_sumocfg_target_with_its_own_traffic(networks, tmp_path):
     """... with the output folder given relative to where the user is: SUMO reads the
-    paths of a command line with ``-c`` relative to the file's folder."""
+    paths of a command line with ``-c`` relative to the file's folder; the file's verbose
+    console options are set off (the run's own line reports, as for a network)."""
     folder = networks["grid3"].parent
     (folder / "flow.rou.xml").write_text(
         '<routes>\n<flow id="f" begin="0" end="300" period="6" from="A0B0" to="C2C1"/>\n'
         '</routes>\n')
     (folder / "grid3.sumocfg").write_text(
         '<configuration>\n<input>\n<net-file value="grid3.net.xml"/>\n'
-        '<route-files value="flow.rou.xml"/>\n</input>\n</configuration>\n')
+        '<route-files value="flow.rou.xml"/>\n</input>\n<report>\n<verbose value="true"/>\n'
+        '<duration-log.statistics value="true"/>\n</report>\n</configuration>\n')
     done = cli("run", str(folder / "grid3.sumocfg"), "--ego-from", "A0B0", "--ego-to", "C2C1",
                "--duration", "200", "--out", "out", "--quiet", "--no-plots", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[-1].startswith("completed")
+    assert "Loading" not in done.stdout and "Performance" not in done.stdout
     import json
 
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
