@@ -311,3 +311,17 @@ def turnaround_across(folder: Path) -> Path:
                       for a, b, n in (("A", "B", 3), ("B", "A", 3), ("B", "C", 3),
                                       ("C", "B", 3), ("B", "D", 1), ("D", "B", 1)))
     return _netconvert(folder, "turnaround_across", nodes, edges)
+
+
+def shared_lanes(folder: Path) -> Path:
+    """A->B (200 m, one lane each way), then B->C (about 193 m) with two lanes that SUMO's
+    bidi edges share with C->B: BC's lane 0 is CB's lane 1, BC's lane 1 CB's lane 0 (as
+    the tram track that Berlin's Dörpfeldstraße shares with its left-turn lane)."""
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
+                      (("A", 0, 0), ("B", 200, 0), ("C", 400, 0)))
+    edges = "\n".join(
+        f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"{extra}/>'
+        for a, b, n, extra in (("A", "B", 1, ""), ("B", "A", 1, ""),
+                               ("B", "C", 2, ' spreadType="center" bidi="CB"'),
+                               ("C", "B", 2, ' spreadType="center" bidi="BC"')))
+    return _netconvert(folder, "shared_lanes", nodes, edges)

@@ -26,6 +26,7 @@ from sumo_lpv.lane_change import (
     LaneChooser,
     Own,
     changed_path,
+    gaps_allow,
     queue_gap,
     queue_room,
     queued,
@@ -934,6 +935,43 @@ def test_a_car_coming_into_the_lane_two_over_from_the_edge_before_is_its_followe
         over = next(n for n in backend.neighbour_lanes("me", 2) if n.lane_index == 2)
         assert over.follower_gap == pytest.approx(16.0 + link + (30.0 - 5.0), abs=0.05)
         assert over.leader_gap == math.inf
+    finally:
+        backend.close()
+
+
+def test_a_car_coming_on_along_a_shared_lane_is_a_standing_leader_where_it_will_be(tmp_path):
+    """On shared_lanes, the ego on BC's lane 0 at 20 m; a car coming towards it at 8 m/s
+    on the same track (CB's lane 1), 100 m ahead, and one on the track of the lane beside
+    (CB's lane 0), 40 m ahead: each is a standing leader ONCOMING_TIME s nearer, of the
+    ego's lane (SUMO's getLeader gives it with its speed, as if it drove away) and of the
+    lane beside (getNeighbors does not give it at all)."""
+    import sumo_networks
+
+    from sumo_lpv.sumo.backend import ONCOMING_TIME
+
+    net = sumo_networks.shared_lanes(tmp_path / "net")
+    backend = ApiBackend("libsumo")
+    backend.start(["-n", str(net), "--step-length", "0.1", "--no-step-log", "--no-warnings"])
+    try:
+        v = backend.api.vehicle
+        backend.api.route.add("bc", ["BC"])
+        backend.api.route.add("cb", ["CB", "BA"])
+        length = float(backend.api.lane.getLength("BC_0"))
+        for vid, route, lane, pos, speed in (("me", "bc", 0, 20.0, 0.0),
+                                             ("same", "cb", 1, length - 120.0, 8.0),
+                                             ("beside", "cb", 0, length - 60.0, 8.0)):
+            v.add(vid, route, departLane=str(lane), departPos=str(pos), departSpeed=str(speed))
+            v.setLaneChangeMode(vid, 0)
+            v.setSpeed(vid, speed)
+        backend.step()
+        backend.refresh()
+        sur = backend.surroundings("me", 200.0)
+        assert (sur.leader_id, sur.leader_speed) == ("same", 0.0)
+        assert sur.leader_gap == pytest.approx(100.0 - ONCOMING_TIME * 8.0, abs=1.0)
+        (left,) = backend.neighbour_lanes("me")
+        assert left.leader_speed == 0.0
+        assert left.leader_gap == pytest.approx(40.0 - ONCOMING_TIME * 8.0, abs=1.0)
+        assert not gaps_allow(_own(), left, 30.0)
     finally:
         backend.close()
 
