@@ -313,15 +313,20 @@ def turnaround_across(folder: Path) -> Path:
     return _netconvert(folder, "turnaround_across", nodes, edges)
 
 
-def shared_lanes(folder: Path) -> Path:
-    """A->B (200 m, one lane each way), then B->C (about 193 m) with two lanes that SUMO's
-    bidi edges share with C->B: BC's lane 0 is CB's lane 1, BC's lane 1 CB's lane 0 (as
-    the tram track that Berlin's Dörpfeldstraße shares with its left-turn lane)."""
+def shared_lanes(folder: Path, short: bool = False) -> Path:
+    """A->B (200 m, one lane each way), then B->C (about 193 m; with ``short``, A->B two
+    lanes and B->C 20 m, C->D 100 m to the left and C->E straight on) with two lanes that
+    SUMO's bidi edges share with C->B: BC's lane 0 is CB's lane 1, BC's lane 1 CB's lane 0
+    (as the tram track that Berlin's Dörpfeldstraße shares with its left-turn lane)."""
+    c = 220 if short else 400
     nodes = "\n".join(f'<node id="{n}" x="{x}" y="{y}" type="priority"/>' for n, x, y in
-                      (("A", 0, 0), ("B", 200, 0), ("C", 400, 0)))
+                      (("A", 0, 0), ("B", 200, 0), ("C", c, 0), ("D", c, 100),
+                       ("E", c + 100, 0)))
+    ab = 2 if short else 1
     edges = "\n".join(
         f'<edge id="{a}{b}" from="{a}" to="{b}" numLanes="{n}" speed="13.89"{extra}/>'
-        for a, b, n, extra in (("A", "B", 1, ""), ("B", "A", 1, ""),
+        for a, b, n, extra in (("A", "B", ab, ""), ("B", "A", 1, ""),
                                ("B", "C", 2, ' spreadType="center" bidi="CB"'),
-                               ("C", "B", 2, ' spreadType="center" bidi="BC"')))
+                               ("C", "B", 2, ' spreadType="center" bidi="BC"'))
+        + ((("C", "D", 1, ""), ("C", "E", 1, "")) if short else ()))
     return _netconvert(folder, "shared_lanes", nodes, edges)

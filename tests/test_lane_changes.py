@@ -732,6 +732,17 @@ def test_the_lane_plan_changes_one_lane_per_edge_on_edges_long_enough_to_wait_on
     assert through_lanes(net, route) == pytest.approx({1: 1.0, 2: 0.0}, abs=SAME_PLAN / 5)
 
 
+def test_the_lane_plan_enters_a_shared_lane_on_a_short_edge_from_the_edge_before(tmp_path):
+    """On shared_lanes with a 20 m BC whose lane 1 (the left turn's to CD) SUMO's bidi edges
+    share with CB: the change is made on AB, where it is made on gaps, and BC is entered
+    on lane 1; a fixed move on BC would be blind to the cars coming on along that lane."""
+    import sumo_networks
+
+    net = read_net(sumo_networks.shared_lanes(tmp_path / "net", short=True))
+    assert net.getEdge("BC").getBidi() is not None
+    assert choose_lanes(net, ["AB", "BC", "CD"], first_lane=0) == [(0, 1), (1, 1), (0, 0)]
+
+
 def test_the_planned_change_is_waited_for_before_the_fixed_move_only_on_its_first_lane(
         tmp_path):
     """On turn_lane_beside_bus_lane the plan's change 0 -> 1 lies on BC: the ego, still on

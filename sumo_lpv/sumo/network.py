@@ -39,6 +39,13 @@ SHARED_LANE_COST = 0.6  # lane changes, per edge on a lane shared with oncoming 
 # first on one edge: a tie-breaker (below ``lane_change.SAME_PLAN``) that puts the plan's
 # changes one lane per edge onto edges long enough to wait on for a gap
 POOR_CHANGE_COST = 0.05
+# lane changes: of a move into a lane shared with oncoming traffic on an edge shorter than
+# CHANGE_ROOM, a fixed move that nothing checks against the cars coming on along that lane
+# (a fleet car that made it on Berlin's 16 m 178028203#2 for its left turn was hit head-on
+# there, fleet share 0.5, seed 3): the plan enters such a lane from an edge long enough to
+# change on it where the gaps allow (``backend.ONCOMING_TIME``), or through a junction
+# already on it, wherever the route allows
+SHARED_MOVE_COST = 10.0
 # m: shorter edges keep the centre-line's fixed move. The same edges as ``lane_change``'s
 # rule for a change made on gaps (HOLD_MIN of edge before the fixed move starts at a tenth
 # of an edge under 50 m, ``_change_span``): a test holds the two together
@@ -241,9 +248,11 @@ class _LaneCosts:
 
     def move(self, k: int, j: int, i: int) -> float:
         """Of moving from lane ``j`` to lane ``i`` on edge ``k``, in lane changes (a poor
-        place costs POOR_CHANGE_COST more per lane: see there)."""
+        place costs POOR_CHANGE_COST more per lane, a fixed move into the shared lane
+        SHARED_MOVE_COST: see there)."""
         n = abs(j - i)
-        return n + POOR_CHANGE_COST * (n if self.short[k] else max(n - 1, 0))
+        blind = SHARED_MOVE_COST if self.short[k] and n and i == self.shared[k] else 0.0
+        return n + POOR_CHANGE_COST * (n if self.short[k] else max(n - 1, 0)) + blind
 
 
 def _lane_costs(net, edges: list[str], vclass: str) -> _LaneCosts:
