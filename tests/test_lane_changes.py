@@ -950,12 +950,12 @@ def test_a_car_coming_into_the_lane_two_over_from_the_edge_before_is_its_followe
         backend.close()
 
 
-def test_a_car_coming_on_along_a_shared_lane_is_a_standing_leader_where_it_will_be(tmp_path):
+def test_a_car_coming_on_along_a_shared_lane_beside_is_its_standing_leader(tmp_path):
     """On shared_lanes, the ego on BC's lane 0 at 20 m; a car coming towards it at 8 m/s
-    on the same track (CB's lane 1), 100 m ahead, and one on the track of the lane beside
-    (CB's lane 0), 40 m ahead: each is a standing leader ONCOMING_TIME s nearer, of the
-    ego's lane (SUMO's getLeader gives it with its speed, as if it drove away) and of the
-    lane beside (getNeighbors does not give it at all)."""
+    on the track of the lane beside (CB's lane 0), 40 m ahead: it is that lane's leader,
+    standing ONCOMING_TIME s nearer (getNeighbors does not give it at all), and no change
+    into that lane begins; one on the ego's own track (CB's lane 1) is SUMO's leader, at
+    its speed."""
     import sumo_networks
 
     from sumo_lpv.sumo.backend import ONCOMING_TIME
@@ -977,8 +977,7 @@ def test_a_car_coming_on_along_a_shared_lane_is_a_standing_leader_where_it_will_
         backend.step()
         backend.refresh()
         sur = backend.surroundings("me", 200.0)
-        assert (sur.leader_id, sur.leader_speed) == ("same", 0.0)
-        assert sur.leader_gap == pytest.approx(100.0 - ONCOMING_TIME * 8.0, abs=1.0)
+        assert (sur.leader_id, sur.leader_speed) == ("same", 8.0)
         (left,) = backend.neighbour_lanes("me")
         assert left.leader_speed == 0.0
         assert left.leader_gap == pytest.approx(40.0 - ONCOMING_TIME * 8.0, abs=1.0)

@@ -106,12 +106,16 @@ INTRUSION = 0.1
 # ended stuck (penetration study, share 1.0, density 120, seed 4, from 377 s)
 COOPERATE_SPEED = 2.0
 COOPERATE_DECEL = 1.5
-# s: a car coming towards the vehicle on a lane shared with oncoming traffic (SUMO's bidi
-# lanes: Berlin's tram tracks, two-way left-turn lanes) is a standing leader where it will
-# be this long from now (``ApiBackend._oncoming``): SUMO's getLeader gives it as a leader
-# with its speed as if it drove away, and getNeighbors does not give it on a lane beside.
-# A fleet car changing into lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for
-# its left turn was hit head-on by a car coming on along it (fleet share 0.5, seed 3)
+# s: a car coming towards the vehicle on the lane beside, where that lane is shared with
+# oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
+# that lane's leader, standing where it will be this long from now, for a change into it
+# (``ApiBackend._oncoming``; getNeighbors does not give it). A fleet car changing into
+# lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for its left turn was hit
+# head-on by a car coming on along it (fleet share 0.5, seed 3). On the vehicle's own
+# lane it is SUMO's getLeader's: SUMO's drivers coming on along a shared lane give way
+# (they change lanes); taken as standing leaders there, the ego stood facing them on
+# Berlin's 178028204#9.13 for 150 s while they waited for it (seed 3: 491.6 s against
+# 191.5 s)
 ONCOMING_TIME = 4.0
 
 
@@ -484,16 +488,11 @@ class ApiBackend:
         v = self.api.vehicle
         leader = v.getLeader(vehicle_id, look_ahead)
         leader_id, gap, leader_speed = "", float("inf"), 0.0
-        lane_id = v.getLaneID(vehicle_id)
         if leader and leader[0]:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
-            if self._comes_towards(vehicle_id, leader_id):
-                leader_id, gap, leader_speed = leader_id, gap - ONCOMING_TIME * leader_speed, 0.0
-        oncoming = self._oncoming(vehicle_id, lane_id, lane_id)
-        if oncoming is not None and oncoming[1] < gap:
-            leader_id, gap, leader_speed = oncoming
+        lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
         if index >= 0:
@@ -732,23 +731,16 @@ class ApiBackend:
                                            if not lane_id.startswith(":") else "")
         return twin
 
-    def _comes_towards(self, vehicle_id: str, other_id: str) -> bool:
-        """Vehicle ``other_id`` drives on the twin of a lane of the vehicle's edge or of
-        the next edges of its route: it comes towards it."""
-        twin = self._bidi(self.api.vehicle.getLaneID(other_id))
-        if not twin:
-            return False
-        route, k = self.api.vehicle.getRoute(vehicle_id), self.api.vehicle.getRouteIndex(vehicle_id)
-        return twin.rpartition("_")[0] in route[max(k, 0):k + 1 + NEXT_EDGES]
-
     def _oncoming(self, vehicle_id: str, lane_id: str,
                   target_id: str) -> tuple[str, float, float] | None:
         """The nearest car coming towards the vehicle (on ``lane_id``) along the twin of
-        lane ``target_id`` of its edge, or along the lanes leading into that twin, as a
-        standing leader where it will be in ONCOMING_TIME s: (ID, gap [m] from the front
-        bumper, 0.0); None: none, or no twin. The twin runs the other way from the
-        lane's end: a car on it is its distance to the twin's end from the lane's
-        start."""
+        lane ``target_id`` of its edge, as a standing leader where it will be in
+        ONCOMING_TIME s: (ID, gap [m] from the front bumper, 0.0); None: none, or no twin.
+        The twin runs the other way from the lane's end: a car on it is its distance to
+        the twin's end from the lane's start. Not the cars on the lanes leading into the
+        twin: those come through the junction at the lane's end, which the vehicle may
+        leave by a turn (a fleet car waiting there to turn left off Berlin's shared
+        -178028203#1 stood for one waiting to come on along it, which yielded to it)."""
         twin = self._bidi(target_id)
         if not twin:
             return None
@@ -756,13 +748,9 @@ class ApiBackend:
         if me is None:
             return None
         front = self._lane_length(target_id) - me.to_lane_end  # m from the lane's start
-        cars = [(car.vehicle_id, car.to_lane_end - front, car.speed)
-                for car in self.lane_vehicles(twin)]
-        cars += [(car.vehicle_id, me.to_lane_end + link + car.to_lane_end, car.speed)
-                 for before, link in self._lanes_into(twin)
-                 for car in self.lane_vehicles(before)]
-        ahead = [(gap - ONCOMING_TIME * speed, car) for car, gap, speed in cars
-                 if gap > -me.length and car != vehicle_id]
+        ahead = [(car.to_lane_end - front - ONCOMING_TIME * car.speed, car.vehicle_id)
+                 for car in self.lane_vehicles(twin)
+                 if car.to_lane_end - front > -me.length and car.vehicle_id != vehicle_id]
         if not ahead:
             return None
         gap, car = min(ahead)
