@@ -706,7 +706,7 @@ class ApiBackend:
         getNeighbors looks back across edges on the lane beside: near an edge's start, a
         car coming on from the edge before would be no follower. None when SUMO does not
         list the vehicle on ``lane_id`` (not known, not free)."""
-        me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
+        me = self._as_listed(vehicle_id, lane_id)
         if me is None:
             return None
         leader = follower = (float("inf"), 0.0)
@@ -744,7 +744,7 @@ class ApiBackend:
         twin = self._bidi(target_id)
         if not twin:
             return None
-        me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
+        me = self._as_listed(vehicle_id, lane_id)
         if me is None:
             return None
         front = self._lane_length(target_id) - me.to_lane_end  # m from the lane's start
@@ -755,6 +755,11 @@ class ApiBackend:
             return None
         gap, car = min(ahead)
         return car, gap, 0.0
+
+    def _as_listed(self, vehicle_id: str, lane_id: str) -> LaneVehicle | None:
+        """The vehicle as ``lane_vehicles`` lists it on ``lane_id`` (None: not there)."""
+        return next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id),
+                    None)
 
     def _lanes_into(self, lane_id: str) -> list[tuple[str, float]]:
         """The normal lanes with a link into normal lane ``lane_id`` and the link's length
@@ -776,7 +781,7 @@ class ApiBackend:
         beyond = self.lane_vehicles(beyond_id)
         if not beyond:
             return False
-        me = next((c for c in self.lane_vehicles(lane_id) if c.vehicle_id == vehicle_id), None)
+        me = self._as_listed(vehicle_id, lane_id)
         if me is None:
             return False
         return any(abs(other.to_lane_end - me.to_lane_end) < me.length + other.length
