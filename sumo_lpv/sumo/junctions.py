@@ -48,7 +48,8 @@ class Watch(NamedTuple):
     """A lane where foes of one area come from: ``offset`` m from the lane's end to the
     foe's side of the area, the edges its route must take next (none: any), and ``to_line``
     m from the lane's end to the foe link's stop line (None: past it, on the link's internal
-    lanes or the lane it leads to, where the link's light no longer stops a car), and
+    lanes or the lane it leads to, where the link's light no longer stops a car, or on an
+    incoming lane whose area begins before that line, where it stops a car too late), and
     whether a car there has no waiting place left before the area (``committed``: on an
     internal lane that the area begins on or before, or on the lane the link leads to; not
     on one that ends at an internal stop before the area, as a left turn's first)."""
@@ -339,8 +340,7 @@ def _conflict(foe: _FoeSide, foe_yields: bool, body: tuple[tuple[np.ndarray, np.
     last = foe.link.lanes[-1]
     watches = [Watch(lane, foe_enter - end, (), None, lane == last or end > foe_enter)
                for lane, end in zip(foe.link.lanes, foe.link.drawn_ends, strict=True)]
-    # an area begun on the incoming lane, before the stop line: a car's light does not keep
-    # it out of it (it counts as past its line)
+    # an area begun on the incoming lane: a car's light does not keep it out (see Watch)
     watches.append(Watch(foe.incoming, foe_enter, (foe.to,), 0.0 if foe_enter >= 0.0 else None))
     watches += _upstream(foe, foe_enter, (foe.incoming_edge, foe.to))
     if foe.to == out_edge:  # the foe link leads onto the ego's edge beyond, as its lane
