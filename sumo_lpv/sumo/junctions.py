@@ -284,7 +284,7 @@ class _JunctionLinks:
         (``swept_by``): a turnaround from lane 2 of Berlin's 318210354#0 leaves its lane
         10 m before the lane's end and crosses lanes 3 and 4 there, before the links it
         sweeps begin, and a car coming on along lane 4 hit it there (fleet share 0.5,
-        seeds 7 and 8)."""
+        seed 7)."""
         found = self._sides.get((foe, from_lane))
         if found is None:
             incoming = foe.getFromLane()
