@@ -109,7 +109,7 @@ COOPERATE_DECEL = 1.5
 # s: a car coming towards the vehicle on the lane beside, where that lane is shared with
 # oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
 # that lane's leader, standing where it will be this long from now, for a change into it
-# (``ApiBackend._oncoming``; getNeighbors does not give it). A fleet car changing into
+# (``ApiBackend._oncoming_gap``; getNeighbors does not give it). A fleet car changing into
 # lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for its left turn was hit
 # head-on by a car coming on along it (fleet share 0.5, seed 3). On the vehicle's own
 # lane it is SUMO's getLeader's: SUMO's drivers coming on along a shared lane give way
@@ -673,9 +673,9 @@ class ApiBackend:
                            self._nearest_on(vehicle_id, lane_id, f"{edge}_{beside}"))
                 if nearest is None:
                     break
-                oncoming = self._oncoming(vehicle_id, lane_id, f"{edge}_{beside}")
-                if oncoming is not None and oncoming[1] < nearest[0]:
-                    nearest = (oncoming[1], 0.0, *nearest[2:])
+                oncoming = self._oncoming_gap(vehicle_id, lane_id, f"{edge}_{beside}")
+                if oncoming < nearest[0]:
+                    nearest = (oncoming, 0.0, *nearest[2:])
                 lanes.append(NeighbourLane(
                     side, beside, *nearest,
                     0 <= beside + side < count and self._contested(
@@ -731,30 +731,24 @@ class ApiBackend:
                                            if not lane_id.startswith(":") else "")
         return twin
 
-    def _oncoming(self, vehicle_id: str, lane_id: str,
-                  target_id: str) -> tuple[str, float, float] | None:
-        """The nearest car coming towards the vehicle (on ``lane_id``) along the twin of
-        lane ``target_id`` of its edge, as a standing leader where it will be in
-        ONCOMING_TIME s: (ID, gap [m] from the front bumper, 0.0); None: none, or no twin.
+    def _oncoming_gap(self, vehicle_id: str, lane_id: str, target_id: str) -> float:
+        """Gap [m] from the front bumper of the vehicle (on ``lane_id``) to the nearest car
+        coming towards it along the twin of lane ``target_id`` of its edge, standing
+        where it will be in ONCOMING_TIME s (inf: none, or no twin).
         The twin runs the other way from the lane's end: a car on it is its distance to
         the twin's end from the lane's start. Not the cars on the lanes leading into the
         twin: those come through the junction at the lane's end, which the vehicle may
         leave by a turn (a fleet car waiting there to turn left off Berlin's shared
         -178028203#1 stood for one waiting to come on along it, which yielded to it)."""
         twin = self._bidi(target_id)
-        if not twin:
-            return None
-        me = self._as_listed(vehicle_id, lane_id)
+        me = self._as_listed(vehicle_id, lane_id) if twin else None
         if me is None:
-            return None
+            return float("inf")
         front = self._lane_length(target_id) - me.to_lane_end  # m from the lane's start
-        ahead = [(car.to_lane_end - front - ONCOMING_TIME * car.speed, car.vehicle_id)
-                 for car in self.lane_vehicles(twin)
-                 if car.to_lane_end - front > -me.length and car.vehicle_id != vehicle_id]
-        if not ahead:
-            return None
-        gap, car = min(ahead)
-        return car, gap, 0.0
+        return min((car.to_lane_end - front - ONCOMING_TIME * car.speed
+                    for car in self.lane_vehicles(twin)
+                    if car.to_lane_end - front > -me.length and car.vehicle_id != vehicle_id),
+                   default=float("inf"))
 
     def _as_listed(self, vehicle_id: str, lane_id: str) -> LaneVehicle | None:
         """The vehicle as ``lane_vehicles`` lists it on ``lane_id`` (None: not there)."""
