@@ -99,13 +99,11 @@ def test_envelope_reaches_a_stop_between_grid_points_exactly():
     cap = np.full(len(grid), 10.0)
     decel, stop = 1.2, 100.4
     for s in (20.0, 60.0, 95.0, 99.9):
-        v_here = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                 0.0)[2]
+        v_here = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0)[2]
         allowed = np.sqrt(2.0 * decel * (stop - s))
         assert v_here <= min(10.0, allowed) + 1e-9
         assert v_here >= min(10.0, np.sqrt(2.0 * decel * (stop - np.ceil(s)))) - 1e-9
-    _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, np.zeros((0, 2)),
-                                   decel, 0.0)
+    _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, decel, 0.0)
     assert beyond == 0.0
 
 
@@ -115,15 +113,13 @@ def test_the_envelope_keeps_its_time_to_a_place_where_it_waits():
     decel, stop = 2.4, 100.0
     wait_area = stop + WAIT_AREA_GAP
     for s in (60.0, 80.0, 90.0, 95.0, 98.0, 99.5):
-        plain = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                0.0)[2]
-        waiting = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                  0.0, wait_area)[2]
+        plain = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0)[2]
+        waiting = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0,
+                                  wait_area)[2]
         assert waiting <= (wait_area - s) / WAIT_APPROACH_TIME + 1e-9
         assert waiting <= plain + 1e-9
     # far from it, only the braking curve and the cap count
-    far = envelope_target(grid, cap, 20.0, 0.0, 200.0, stop, np.zeros((0, 2)), decel, 0.0,
-                          wait_area)[2]
+    far = envelope_target(grid, cap, 20.0, 0.0, 200.0, stop, decel, 0.0, wait_area)[2]
     assert far == 13.0
 
 
