@@ -277,6 +277,23 @@ def swap_lanes(folder: Path, length: float = 150.0) -> Path:
     return _netconvert(folder, "swap_lanes", nodes, edges, "--no-turnarounds", "true")
 
 
+def signal_queue(folder: Path, red_s: int = 60, green_s: int = 40) -> Path:
+    """A one-lane road A->B (300 m) with a traffic light at B (red for ``red_s`` s first,
+    then green for ``green_s`` s), B->C (600 m) on, 13.89 m/s; apart from them a one-lane
+    road G->H (2000 m) for an ego out of the way."""
+    nodes = [Node("A", 0, 0, "priority"), Node("B", 300, 0, "traffic_light"),
+             Node("C", 900, 0, "priority"), Node("G", 0, 500, "priority"),
+             Node("H", 2000, 500, "priority")]
+    edges = [Edge("AB", "A", "B", 1, 13.89), Edge("BC", "B", "C", 1, 13.89),
+             Edge("GH", "G", "H", 1, 13.89)]
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "signal_queue.tll.xml").write_text(
+        '<tlLogics>\n<tlLogic id="B" type="static" programID="test" offset="0">\n'
+        f'  <phase duration="{red_s}" state="r"/>\n  <phase duration="{green_s}" state="G"/>\n'
+        '  <phase duration="3" state="y"/>\n</tlLogic>\n</tlLogics>\n')
+    return _build(folder, "signal_queue", nodes, edges)
+
+
 def two_lane_move(folder: Path) -> Path:
     """A one-lane road A->B (150 m) joins the three-lane B->C (150 m) on its lane 2 only;
     at C a one-lane road right to D (from lane 0 only, 150 m) and a two-lane one straight on

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -206,3 +209,46 @@ def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
         assert gone not in [v.vehicle_id for v in backend.lane_vehicles(lane)]
     finally:
         backend.close()
+
+
+def _stop_line_headways(fcd) -> list[float]:
+    """Seconds between the fronts of successive vehicles leaving lane AB_0 (the stop line
+    at B), from SUMO's FCD output."""
+
+    lane, crossed = {}, {}
+    for step in ET.parse(fcd).getroot().iter("timestep"):
+        for vehicle in step.iter("vehicle"):
+            vid, now = vehicle.get("id"), vehicle.get("lane")
+            if lane.get(vid) == "AB_0" and now != "AB_0" and vid not in crossed:
+                crossed[vid] = float(step.get("time"))
+            lane[vid] = now
+    times = sorted(crossed.values())
+    return [b - a for a, b in itertools.pairwise(times)]
+
+
+@pytest.mark.slow
+def test_a_fleet_queue_leaves_a_green_light_as_fast_as_sumo_s_drivers(tmp_path):
+    """On signal_queue, 12 cars queue at B's red and leave on its green: the mean headway
+    at the stop line of a fleet of all twelve is within 15 % of SUMO's drivers' in the
+    same traffic (about 1.7 s both; 2.8 s for the fleet when a car set off only once the
+    gap to one setting off ahead had grown by its time headway at the leader's speed)."""
+    import sumo_networks
+
+    net = sumo_networks.signal_queue(tmp_path / "net", red_s=80, green_s=40)
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text('<routes>\n<route id="r" edges="AB BC"/>\n<flow id="q" route="r" '
+                      'begin="1" end="45" number="12" departSpeed="max"/>\n</routes>\n')
+    mean = {}
+    for fleet in (0, 12):
+        fcd = tmp_path / f"fcd_{fleet}.xml"
+        scenario = load_scenario(net, {
+            "density": 0.0, "routes": [str(routes)], "duration": 140.0,
+            "fleet": {"count": fleet}, "ego": {"route": ["GH"]}, "output": {"plots": False},
+            "sumo": {"extra_args": ["--fcd-output", str(fcd)]}})
+        summary = execute(scenario, tmp_path / f"run_{fleet}").summary
+        assert summary["collisions"] == summary.get("fleet_collisions", 0) == 0
+        headways = _stop_line_headways(fcd)
+        assert len(headways) == 11  # all twelve left on the one green
+        mean[fleet] = float(np.mean(headways))
+    assert 1.4 < mean[0] < 2.0  # SUMO's drivers, as measured
+    assert mean[12] <= 1.15 * mean[0]

@@ -38,6 +38,9 @@ from sumo_lpv.sumo.backend import (
     BLINKER,
     COOPERATE_DECEL,
     COOPERATE_SPEED,
+    NEIGHBOUR_LEADERS_LEFT,
+    NEIGHBOUR_LEADERS_RIGHT,
+    ONCOMING_TIME,
     ApiBackend,
     LaneVehicle,
     NeighbourLane,
@@ -955,10 +958,8 @@ def test_a_car_coming_on_along_a_shared_lane_beside_is_its_standing_leader(tmp_p
     on the track of the lane beside (CB's lane 0), 40 m ahead: it is that lane's leader,
     standing ONCOMING_TIME s nearer (getNeighbors does not give it at all), and no change
     into that lane begins; one on the ego's own track (CB's lane 1) is SUMO's leader, at
-    its speed."""
+    its speed, front to front."""
     import sumo_networks
-
-    from sumo_lpv.sumo.backend import ONCOMING_TIME
 
     net = sumo_networks.shared_lanes(tmp_path / "net")
     backend = ApiBackend("libsumo")
@@ -978,6 +979,9 @@ def test_a_car_coming_on_along_a_shared_lane_beside_is_its_standing_leader(tmp_p
         backend.refresh()
         sur = backend.surroundings("me", 200.0)
         assert (sur.leader_id, sur.leader_speed) == ("same", 8.0)
+        # its gap front to front (getLeader's is its length longer)
+        fronts = abs(v.getPosition("same")[0] - v.getPosition("me")[0])
+        assert sur.leader_gap == pytest.approx(fronts, abs=0.3)
         (left,) = backend.neighbour_lanes("me")
         assert left.leader_speed == 0.0
         assert left.leader_gap == pytest.approx(40.0 - ONCOMING_TIME * 8.0, abs=1.0)
@@ -1047,3 +1051,27 @@ def test_a_two_lane_change_is_made_behind_the_cars_on_the_far_lane(tmp_path, fir
     changed = log[(log.edge == "BC") & (log.lane == 0)].iloc[0]
     assert changed.leader_id == "far2" and changed.leader_gap_m > 2.5
     assert (log.edge == "CD").any()
+
+
+@pytest.mark.parametrize("heading, bidi, gap, speed", [
+    (45.0, "-E_1", 30.0 + 2.5 - 5.0 - ONCOMING_TIME * 6.0, 0.0),  # coming on
+    (225.0, "-E_1", 30.0 + 2.5, 6.0),  # the same way
+    (45.0, "", 30.0 + 2.5, 6.0)])  # no shared lane
+def test_a_leader_beside_coming_on_along_a_shared_lane_stands_where_it_will_be(
+        heading, bidi, gap, speed):
+    """getNeighbors gave Berlin's car 22, coming towards the ego along the shared lane 2
+    (on the twin of the next edge's lane), as that lane's leader at its speed (seed 3): a
+    leader beside heading the other way on a lane with a twin stands where its front will
+    be in ONCOMING_TIME s; one heading the same way, or on a lane without a twin, is
+    taken as SUMO gives it (its distance plus the ego's minimum gap)."""
+    from types import SimpleNamespace
+
+    leaders = (NEIGHBOUR_LEADERS_LEFT, NEIGHBOUR_LEADERS_RIGHT)
+    vehicle = SimpleNamespace(
+        getNeighbors=lambda vid, mode: (("car", 30.0),) if mode in leaders else (),
+        getSpeed=lambda vid: 6.0, getLength=lambda vid: 5.0, getMinGap=lambda vid: 2.5,
+        getLaneID=lambda vid: "E_2", getAngle=lambda vid: heading if vid == "car" else 225.0)
+    api = SimpleNamespace(vehicle=vehicle, lane=SimpleNamespace(getBidiLane=lambda lane: bidi),
+                          TraCIException=RuntimeError, FatalTraCIError=RuntimeError)
+    nearest = ApiBackend(api)._nearest_beside("ego", 1)
+    assert nearest[:2] == pytest.approx((gap, speed))

@@ -2,11 +2,12 @@
 
 At the kinematic rate (every ``update``) it turns what the ego sees into an envelope over
 the next ``horizon`` metres of its path: the lane speed limits, a lateral-acceleration
-limit on curvature, the leader (safe gap and time headway), the traffic light ahead (stop
-at the stop line on red, and on amber when it can stop comfortably) and the end of the
-route. A virtual reference car then follows that envelope with acceleration and jerk
-limits (``speed_profile.advance``) at the inner rate, reading the envelope as it was at
-the last update; its pose on the path, with the steady-state sideslip, is the reference.
+limit on curvature, the traffic light ahead (stop at the stop line on red, and on amber
+when it can stop comfortably) and the end of the route, and the leader (Krauss's safe
+speed, in the leader's moving frame: ``follow_target``). A virtual reference car then
+follows that target with acceleration and jerk limits (``speed_profile.advance``) at the
+inner rate, reading it as it was at the last update; its pose on the path, with the
+steady-state sideslip, is the reference.
 Positions are arc lengths of the ego's CoG path.
 """
 
@@ -207,7 +208,10 @@ def plan_target(plan, c):
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            planned_decel, preview, wait_area)
     # leaders (ahead, and on the lane changed to, so the change merges behind them): the
-    # target that asks for less acceleration, the envelope's or following one's
+    # target that asks for less acceleration, the envelope's or following one's. The one on
+    # the lane changed to is followed T v_l farther back: followed as the leader ahead, a
+    # car waiting to change behind one crept up to it as it crept to its own wait, and two
+    # cars swapping lanes then each stood for the other (swap_lanes, 20 s lost)
     gain = lim.speed.speed_gain
     for gap, speed, held in ((c.leader_gap, c.leader_speed, 0.0),
                              (c.side_gap, c.side_speed, lim.time_headway * c.side_speed)):
