@@ -36,8 +36,10 @@ from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import (
     BLINKER,
+    CHANGE_UNDER_WAY,
     COOPERATE_DECEL,
     COOPERATE_SPEED,
+    INTRUSION,
     NEIGHBOUR_LEADERS_LEFT,
     NEIGHBOUR_LEADERS_RIGHT,
     ONCOMING_TIME,
@@ -239,6 +241,41 @@ def test_a_car_waiting_ahead_beside_to_change_in_is_let_in(wide_backend):
         wide_backend.step()
         v.setSignals("waiting", BLINKER[1])
     assert v.getSpeed("waiting") >= COOPERATE_SPEED and leader("me") == ("", math.inf)
+
+
+def test_a_car_ahead_beside_that_has_begun_to_change_in_is_a_leader(wide_backend):
+    """Three lanes: a car ahead on lane 0 at 3 m/s (too fast to be let in) blinking into
+    lane 1 is no leader of a car 10 m behind on lane 1 at 12 m/s while it keeps to its
+    lane's centre; with its body within CHANGE_UNDER_WAY of the line it is, and without
+    the blinker it is not until its body is INTRUSION over the line."""
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, lane, pos, speed in (("fast", 1, 55.0, 12.0), ("changing", 0, 70.0, 3.0)):
+        v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed=str(speed))
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, speed)
+    wide_backend.step()
+    (x0, y0), (x1, y1) = wide_backend.api.lane.getShape("AB_0")[:2]
+    heading = math.atan2(y1 - y0, x1 - x0)
+
+    def leader(over: float, blinks: bool) -> str:
+        """SUMO's "fast" leader with "changing" placed ``over`` m over the line."""
+        offset = over + 0.5 * float(wide_backend.api.lane.getWidth("AB_0")) \
+            - 0.5 * float(v.getWidth("changing"))
+        x, y = v.getPosition("changing")
+        v.moveToXY("changing", "AB", 0, x - offset * math.sin(heading),
+                   y + offset * math.cos(heading) - v.getLateralLanePosition("changing")
+                   * math.cos(heading), v.getAngle("changing"), keepRoute=2)
+        wide_backend.step()
+        assert v.getLateralLanePosition("changing") == pytest.approx(offset, abs=0.02)
+        v.setSignals("changing", BLINKER[1] if blinks else 0)
+        wide_backend.refresh()
+        return wide_backend.surroundings("fast", 100.0).leader_id
+
+    assert leader(-0.7, True) == ""
+    assert leader(-CHANGE_UNDER_WAY + 0.05, False) == ""
+    assert leader(-CHANGE_UNDER_WAY + 0.05, True) == "changing"
+    assert leader(INTRUSION + 0.05, False) == "changing"
 
 
 @pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])
