@@ -103,7 +103,7 @@ def follow_target(room, leader_speed, v, decel, headway, preview):
     car stood until the gap had grown by T v_l: queues left a green light at 2.8 s per car
     against SUMO's drivers' 1.7 s, each car setting off 1.7 s after the one ahead against
     their 0.3-0.6 s, and kept 2.2 s gaps where they planned 1.2 s (one lane, a 30 s green,
-    1800 vehicles/h; the penetration study's gridlocks at density 120)."""
+    1800 vehicles/h)."""
     ahead = room - max(v - leader_speed, 0.0) * preview
     v_env = speed_behind(ahead, leader_speed, decel, headway)
     a_env = decel * (leader_speed - v) / (v_env + decel * headway)

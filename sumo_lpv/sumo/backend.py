@@ -115,13 +115,14 @@ CHANGE_UNDER_WAY = 0.4
 # s: a car coming towards the vehicle on the lane beside, where that lane is shared with
 # oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
 # that lane's leader, standing where it will be this long from now, for a change into it
-# (``ApiBackend._oncoming_gap``; getNeighbors does not give it). A fleet car changing into
+# (``ApiBackend._oncoming_gap``, where getNeighbors does not give it, and
+# ``_leader_ahead``, where it does, at its own speed). A fleet car changing into
 # lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for its left turn was hit
 # head-on by a car coming on along it (fleet share 0.5, seed 3). On the vehicle's own
-# lane it is SUMO's getLeader's: SUMO's drivers coming on along a shared lane give way
-# (they change lanes); taken as standing leaders there, the ego stood facing them on
-# Berlin's 178028204#9.13 for 150 s while they waited for it (seed 3: 491.6 s against
-# 191.5 s)
+# lane it is SUMO's getLeader's, front to front (``_oncoming``): SUMO's drivers coming on
+# along a shared lane give way (they change lanes); taken as standing leaders there, the
+# ego stood facing them on Berlin's 178028204#9.13 for 150 s while they waited for it
+# (seed 3: 491.6 s against 191.5 s)
 ONCOMING_TIME = 4.0
 
 
@@ -498,8 +499,8 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
-            if self._oncoming(vehicle_id, leader_id):
-                gap -= float(v.getLength(leader_id))
+            if self._oncoming(vehicle_id, leader_id):  # front to front; its speed kept:
+                gap -= float(v.getLength(leader_id))  # standing, see ONCOMING_TIME
         lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
