@@ -279,10 +279,10 @@ def swap_lanes(folder: Path, length: float = 150.0) -> Path:
 
 def signal_queue(folder: Path, red_s: int = 60, green_s: int = 40) -> Path:
     """A one-lane road A->B (300 m) with a traffic light at B (red for ``red_s`` s first,
-    then green for ``green_s`` s), B->C (600 m) on, 13.89 m/s; apart from them a one-lane
+    then green for ``green_s`` s), B->C (150 m) on, 13.89 m/s; apart from them a one-lane
     road G->H (2000 m) for an ego out of the way."""
     nodes = [Node("A", 0, 0, "priority"), Node("B", 300, 0, "traffic_light"),
-             Node("C", 900, 0, "priority"), Node("G", 0, 500, "priority"),
+             Node("C", 450, 0, "priority"), Node("G", 0, 500, "priority"),
              Node("H", 2000, 500, "priority")]
     edges = [Edge("AB", "A", "B", 1, 13.89), Edge("BC", "B", "C", 1, 13.89),
              Edge("GH", "G", "H", 1, 13.89)]

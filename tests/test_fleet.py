@@ -13,8 +13,9 @@ from sumo_lpv.batch.report import write_report
 from sumo_lpv.batch.runner import run_study
 from sumo_lpv.batch.study import load_study
 from sumo_lpv.columns import FLEET_COLUMNS, FLEET_SUMMARY_KEYS
-from sumo_lpv.config import ConfigError, load_scenario
-from sumo_lpv.fleet import chosen
+from sumo_lpv.config import ConfigError, PlannerConfig, load_scenario
+from sumo_lpv.fleet import HANDOVER_ROOM, chosen
+from sumo_lpv.planning.speed_profile import STOP_ENGAGE
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import ApiBackend
 from sumo_lpv.sumo.traffic import random_traffic
@@ -60,14 +61,20 @@ def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
     assert (vehicles["joined_s"] > 30).any()  # inserted later, joined then
     left = vehicles[vehicles["left_because"] != "running"]
     assert len(left) >= 3 and (left["left_s"] < DURATION - 20).all()
-    # a vehicle that left has no rows after it left; one that finished drove its route
+    # a vehicle that left has no rows after it left; one that finished drove its route up
+    # to where it was handed back to SUMO's driver, before it would glide to a stop
     last_row = trajectory.groupby("vehicle_id")["time_s"].max()
     for _, v in left.iterrows():
         assert last_row[v["vehicle_id"]] < v["left_s"]
     finished = vehicles[vehicles["left_because"] == "finished"]
-    assert (finished["distance_m"] > finished["route_length_m"] - 10).all()
-    # SUMO's trip records: the fleet's finished trips are the automated ones
-    assert summary["traffic_automated_trips"] == len(finished)
+    planner = PlannerConfig()
+    handover = planner.max_speed ** 2 / (2 * STOP_ENGAGE * planner.max_decel) + HANDOVER_ROOM
+    assert (finished["distance_m"] > finished["route_length_m"] - handover - 10.0).all()
+    # SUMO's trip records: the fleet's finished trips are the automated ones, each ended
+    # by SUMO's driver on its last edge or still under way there (behind a queue)
+    trips, unfinished = (summary["traffic_automated_trips"],
+                         summary["traffic_automated_unfinished"])
+    assert 0 < trips <= len(finished) <= trips + unfinished
     assert summary["traffic_automated_mean_time_loss_s"] >= 0
     assert summary["traffic_human_trips"] + summary["traffic_human_unfinished"] > 0
 
@@ -228,10 +235,11 @@ def _stop_line_headways(fcd) -> list[float]:
 
 @pytest.mark.slow
 def test_a_fleet_queue_leaves_a_green_light_as_fast_as_sumo_s_drivers(tmp_path):
-    """On signal_queue, 12 cars queue at B's red and leave on its green: the mean headway
-    at the stop line of a fleet of all twelve is within 15 % of SUMO's drivers' in the
-    same traffic (about 1.7 s both; 2.8 s for the fleet when a car set off only once the
-    gap to one setting off ahead had grown by its time headway at the leader's speed)."""
+    """On signal_queue, 12 cars queue at B's red and leave on its green onto BC, where
+    their routes end: the mean headway at the stop line of a fleet of all twelve is within
+    15 % of SUMO's drivers' in the same traffic. Fleet cars set off only once the gap to one
+    setting off ahead had grown by their time headway at its speed (2.8 s per car), and
+    glided to a stop at the end of their route, the cars behind with them (2.6-3.6 s)."""
     import sumo_networks
 
     net = sumo_networks.signal_queue(tmp_path / "net", red_s=80, green_s=40)
