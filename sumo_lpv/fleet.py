@@ -3,9 +3,10 @@
 Which vehicles: with ``fleet.share`` each background vehicle joins when SUMO inserts it
 with that probability, drawn from (seed, vehicle ID) so that the choice does not depend on
 the order of insertion; with ``fleet.count`` inserted vehicles join while the fleet is
-smaller than the count. A vehicle leaves when SUMO reports it arrived or removed, or when
-it stands at the end of its route (it is then handed back to SUMO's driver, which ends
-its trip).
+smaller than the count. A vehicle leaves when SUMO reports it arrived or removed, or on
+its route's last edge, where it would begin to glide to a stop at the route's end
+(``FleetDriver.near_end``), or standing there: it is then handed back to SUMO's driver,
+which drives it to the end of its route and ends its trip as SUMO's drivers end theirs.
 
 Every fleet vehicle is a ``FleetDriver``: its reference path from its SUMO route, its
 planner, plant and lane plan (``lane_change.LanePlan``: planned changes where the gaps
