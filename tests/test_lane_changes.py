@@ -1108,7 +1108,8 @@ def test_a_leader_beside_coming_on_along_a_shared_lane_stands_where_it_will_be(
         getNeighbors=lambda vid, mode: (("car", 30.0),) if mode in leaders else (),
         getSpeed=lambda vid: 6.0, getLength=lambda vid: 5.0, getMinGap=lambda vid: 2.5,
         getLaneID=lambda vid: "E_2", getAngle=lambda vid: heading if vid == "car" else 225.0)
-    api = SimpleNamespace(vehicle=vehicle, lane=SimpleNamespace(getBidiLane=lambda lane: bidi),
+    lanes = SimpleNamespace(getBidiLane=lambda lane: bidi, getIDList=lambda: ["E_2"])
+    api = SimpleNamespace(vehicle=vehicle, lane=lanes,
                           TraCIException=RuntimeError, FatalTraCIError=RuntimeError)
     nearest = ApiBackend(api)._nearest_beside("ego", 1)
     assert nearest[:2] == pytest.approx((gap, speed))

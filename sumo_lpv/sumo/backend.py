@@ -309,6 +309,7 @@ class ApiBackend:
         # (None: unread; ``_lanes_into``)
         self._into: dict[str, list[tuple[str, float]]] | None = None
         self._twins: dict[str, str] = {}  # per lane: its bidirectional twin ('': none)
+        self._shared: bool | None = None  # whether the network has such lanes, read once
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -762,8 +763,10 @@ class ApiBackend:
         gives such a car with its own speed, as if it drove away, and a gap to where its
         rear would be, its length too long: the ego stood at 2.5 m by that gap with its
         front at the other's (Berlin seed 3, car 22 on -178028204#9_2, "frontal")."""
+        if self._shared is None:
+            self._shared = any(self._bidi(lane) for lane in self.api.lane.getIDList())
         v = self.api.vehicle
-        if not self._bidi(str(v.getLaneID(leader_id))):
+        if not self._shared or not self._bidi(str(v.getLaneID(leader_id))):
             return False
         turn = abs(float(v.getAngle(leader_id)) - float(v.getAngle(vehicle_id))) % 360.0
         return 90.0 < turn < 270.0
