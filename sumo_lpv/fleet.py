@@ -43,7 +43,7 @@ from sumo_lpv.config import Scenario
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import EgoDriver, path_shaping, reference_path
+from sumo_lpv.ego import COMPLETION_DISTANCE, EgoDriver, path_shaping, reference_path
 from sumo_lpv.fleet_loop import FleetLoop, cascade_loop
 from sumo_lpv.lane_change import LanePlan
 from sumo_lpv.planning.reference_path import ReferencePath
@@ -54,7 +54,6 @@ from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 
 TRIPINFO = "tripinfo.xml"  # SUMO's trip records of a run, beside trajectory.csv
 VCLASS = "passenger"  # the lanes a fleet vehicle's path and lane plan may use
-HANDOVER_ROOM = 5.0  # m, as COMPLETION_DISTANCE
 HANDOVER_OFFSET = 0.3  # m
 
 
@@ -75,9 +74,9 @@ class FleetDriver(EgoDriver):
     @property
     def near_end(self) -> bool:
         """On its route's last edge, as near its end as it would begin to glide to a stop
-        there (``speed_profile.advance``: STOP_ENGAGE of max_decel) or HANDOVER_ROOM m, in
-        its lane (no change under way, SUMO's position within HANDOVER_OFFSET of the lane's
-        centre). SUMO's drivers pass the end of their route at their speed and their trip
+        there (``speed_profile.advance``: STOP_ENGAGE of max_decel) plus COMPLETION_DISTANCE,
+        in its lane (no change under way, SUMO's position within HANDOVER_OFFSET of the
+        lane's centre). SUMO's drivers pass the end of their route at their speed and their trip
         ends there; gliding to a stop at it from 120 m off, fleet cars held the lane behind
         them (one lane, queues leaving a green onto a 150 m edge where their routes ended:
         every car behind slowed to the one arriving ahead, 2.6-3.6 s per car at the light
@@ -86,7 +85,7 @@ class FleetDriver(EgoDriver):
         glide = v * v / (2.0 * STOP_ENGAGE * self.planner_config.max_decel)
         return (sur.edge == self.last_edge and not self._change_side
                 and abs(sur.lateral_offset) < HANDOVER_OFFSET
-                and self.path.length - self.s <= glide + HANDOVER_ROOM)
+                and self.path.length - self.s <= glide + COMPLETION_DISTANCE)
 
     def follow(self, path: ReferencePath) -> None:
         """``EgoDriver.follow``, and its slot of the fleet's loop bound to the new path."""

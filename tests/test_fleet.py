@@ -14,7 +14,8 @@ from sumo_lpv.batch.runner import run_study
 from sumo_lpv.batch.study import load_study
 from sumo_lpv.columns import FLEET_COLUMNS, FLEET_SUMMARY_KEYS
 from sumo_lpv.config import ConfigError, PlannerConfig, load_scenario
-from sumo_lpv.fleet import HANDOVER_ROOM, chosen
+from sumo_lpv.ego import COMPLETION_DISTANCE
+from sumo_lpv.fleet import chosen
 from sumo_lpv.planning.speed_profile import STOP_ENGAGE
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import ApiBackend
@@ -68,7 +69,8 @@ def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
         assert last_row[v["vehicle_id"]] < v["left_s"]
     finished = vehicles[vehicles["left_because"] == "finished"]
     planner = PlannerConfig()
-    handover = planner.max_speed ** 2 / (2 * STOP_ENGAGE * planner.max_decel) + HANDOVER_ROOM
+    handover = (planner.max_speed ** 2 / (2 * STOP_ENGAGE * planner.max_decel)
+                + COMPLETION_DISTANCE)
     assert (finished["distance_m"] > finished["route_length_m"] - handover - 10.0).all()
     # SUMO's trip records: the fleet's finished trips are the automated ones, each ended
     # by SUMO's driver on its last edge or still under way there (behind a queue)
