@@ -106,23 +106,16 @@ INTRUSION = 0.1
 # ended stuck (penetration study, share 1.0, density 120, seed 4, from 377 s)
 COOPERATE_SPEED = 2.0
 COOPERATE_DECEL = 1.5
-# m: a car ahead on a lane beside that shows it is changing into the vehicle's lane and
-# whose body is within this of the line has begun its change: a leader too, however fast
-# and near. Seen only at INTRUSION, fleet cars accelerating out of a queue drove into cars
-# changing slowly in front of them (penetration study, share 1.0, density 120, seed 2,
-# seven times: bg344 at 8.1 m/s into bg7 at 2.8 m/s on C6n1 at 279.9 s)
-CHANGE_UNDER_WAY = 0.4
 # s: a car coming towards the vehicle on the lane beside, where that lane is shared with
 # oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
 # that lane's leader, standing where it will be this long from now, for a change into it
-# (``ApiBackend._oncoming_gap``, where getNeighbors does not give it, and
-# ``_leader_ahead``, where it does, at its own speed). A fleet car changing into
+# (``ApiBackend._oncoming_gap``; getNeighbors does not give it). A fleet car changing into
 # lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for its left turn was hit
 # head-on by a car coming on along it (fleet share 0.5, seed 3). On the vehicle's own
-# lane it is SUMO's getLeader's, front to front (``_oncoming``): SUMO's drivers coming on
-# along a shared lane give way (they change lanes); taken as standing leaders there, the
-# ego stood facing them on Berlin's 178028204#9.13 for 150 s while they waited for it
-# (seed 3: 491.6 s against 191.5 s)
+# lane it is SUMO's getLeader's: SUMO's drivers coming on along a shared lane give way
+# (they change lanes); taken as standing leaders there, the ego stood facing them on
+# Berlin's 178028204#9.13 for 150 s while they waited for it (seed 3: 491.6 s against
+# 191.5 s)
 ONCOMING_TIME = 4.0
 
 
@@ -309,7 +302,6 @@ class ApiBackend:
         # (None: unread; ``_lanes_into``)
         self._into: dict[str, list[tuple[str, float]]] | None = None
         self._twins: dict[str, str] = {}  # per lane: its bidirectional twin ('': none)
-        self._shared: bool | None = None  # whether the network has such lanes, read once
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -500,8 +492,6 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
-            if self._oncoming(vehicle_id, leader_id):  # front to front; its speed kept:
-                gap -= float(v.getLength(leader_id))  # standing, see ONCOMING_TIME
         lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
@@ -527,9 +517,8 @@ class ApiBackend:
                        within: float) -> tuple[str, float, float] | None:
         """The nearest leader (getNeighbors) on the lanes beside lane ``index`` of ``edge``
         closer than ``within`` m whose body reaches INTRUSION m or more over the line into
-        that lane, that has begun to change into it (CHANGE_UNDER_WAY) or that waits to
-        (COOPERATE_SPEED): (ID, gap [m] from the front bumper to its rear, speed [m/s]), or
-        None."""
+        that lane, or that waits to change into it (COOPERATE_SPEED): (ID, gap [m] from the
+        front bumper to its rear, speed [m/s]), or None."""
         v = self.api.vehicle
         count = self._lane_count(edge)
         found = None
@@ -542,10 +531,8 @@ class ApiBackend:
                 if not 0.0 < gap < within:
                     continue
                 speed = float(v.getSpeed(other))
-                over = self._over_the_line(other, -side, float(v.getWidth(other)),
-                                           v.getLaneID(other))
-                if over >= INTRUSION or (over >= -CHANGE_UNDER_WAY
-                                         and self._shows_change(other, -side)):
+                if self._over_the_line(other, -side, float(v.getWidth(other)),
+                                       v.getLaneID(other)) >= INTRUSION:
                     found, within = (other, gap, speed), gap
                 elif speed < COOPERATE_SPEED and self._shows_change(other, -side):
                     if stopping is None:
@@ -654,7 +641,8 @@ class ApiBackend:
         candidates = []
         mode = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
         for other, dist in v.getNeighbors(vehicle_id, mode):
-            candidates.append(self._leader_ahead(vehicle_id, other, float(dist)))
+            candidates.append((float(dist) + self._min_gap(vehicle_id),
+                               float(v.getSpeed(other))))
         for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
             gap = float(dist) + float(v.getMinGap(other))  # m, its front to the rear
@@ -703,10 +691,8 @@ class ApiBackend:
         leader = min(v.getNeighbors(vehicle_id, ahead), key=lambda n: n[1], default=None)
         follower = min(v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]),
                        key=lambda n: n[1], default=None)
-        gap, speed = float("inf"), 0.0
-        if leader:
-            gap, speed = self._leader_ahead(vehicle_id, leader[0], float(leader[1]))
-        return (gap, speed,
+        return (float(leader[1]) + self._min_gap(vehicle_id) if leader else float("inf"),
+                float(v.getSpeed(leader[0])) if leader else 0.0,
                 float(follower[1]) + float(v.getMinGap(follower[0])) if follower
                 else float("inf"),
                 float(v.getSpeed(follower[0])) if follower else 0.0)
@@ -744,32 +730,6 @@ class ApiBackend:
             twin = self._twins[lane_id] = (str(self.api.lane.getBidiLane(lane_id))
                                            if not lane_id.startswith(":") else "")
         return twin
-
-    def _leader_ahead(self, vehicle_id: str, leader_id: str,
-                      dist: float) -> tuple[float, float]:
-        """(gap [m], speed [m/s]) of a leader getNeighbors gives ``dist`` m ahead on a lane
-        beside: one coming on along a shared lane (``_oncoming``) stands where its front
-        will be in ONCOMING_TIME s, as a car on the twin of the lane beside
-        (``_oncoming_gap``)."""
-        v = self.api.vehicle
-        gap, speed = dist + self._min_gap(vehicle_id), float(v.getSpeed(leader_id))
-        if self._oncoming(vehicle_id, leader_id):
-            return gap - float(v.getLength(leader_id)) - ONCOMING_TIME * speed, 0.0
-        return gap, speed
-
-    def _oncoming(self, vehicle_id: str, leader_id: str) -> bool:
-        """Whether SUMO's leader of the vehicle comes towards it along a shared lane (its
-        lane has a bidirectional twin and it heads the other way). SUMO's ``getLeader``
-        gives such a car with its own speed, as if it drove away, and a gap to where its
-        rear would be, its length too long: the ego stood at 2.5 m by that gap with its
-        front at the other's (Berlin seed 3, car 22 on -178028204#9_2, "frontal")."""
-        if self._shared is None:
-            self._shared = any(self._bidi(lane) for lane in self.api.lane.getIDList())
-        v = self.api.vehicle
-        if not self._shared or not self._bidi(str(v.getLaneID(leader_id))):
-            return False
-        turn = abs(float(v.getAngle(leader_id)) - float(v.getAngle(vehicle_id))) % 360.0
-        return 90.0 < turn < 270.0
 
     def _oncoming_gap(self, vehicle_id: str, lane_id: str, target_id: str) -> float:
         """Gap [m] from the front bumper of the vehicle (on ``lane_id``) to the nearest car
