@@ -492,6 +492,8 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
+            if self._oncoming(vehicle_id, leader_id):
+                gap -= float(v.getLength(leader_id))
         lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
@@ -641,8 +643,7 @@ class ApiBackend:
         candidates = []
         mode = NEIGHBOUR_LEADERS_LEFT if side > 0 else NEIGHBOUR_LEADERS_RIGHT
         for other, dist in v.getNeighbors(vehicle_id, mode):
-            candidates.append((float(dist) + self._min_gap(vehicle_id),
-                               float(v.getSpeed(other))))
+            candidates.append(self._leader_ahead(vehicle_id, other, float(dist)))
         for other, dist in v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]):
             speed = float(v.getSpeed(other))
             gap = float(dist) + float(v.getMinGap(other))  # m, its front to the rear
@@ -691,8 +692,10 @@ class ApiBackend:
         leader = min(v.getNeighbors(vehicle_id, ahead), key=lambda n: n[1], default=None)
         follower = min(v.getNeighbors(vehicle_id, NEIGHBOUR_FOLLOWERS[side]),
                        key=lambda n: n[1], default=None)
-        return (float(leader[1]) + self._min_gap(vehicle_id) if leader else float("inf"),
-                float(v.getSpeed(leader[0])) if leader else 0.0,
+        gap, speed = float("inf"), 0.0
+        if leader:
+            gap, speed = self._leader_ahead(vehicle_id, leader[0], float(leader[1]))
+        return (gap, speed,
                 float(follower[1]) + float(v.getMinGap(follower[0])) if follower
                 else float("inf"),
                 float(v.getSpeed(follower[0])) if follower else 0.0)
@@ -730,6 +733,30 @@ class ApiBackend:
             twin = self._twins[lane_id] = (str(self.api.lane.getBidiLane(lane_id))
                                            if not lane_id.startswith(":") else "")
         return twin
+
+    def _leader_ahead(self, vehicle_id: str, leader_id: str,
+                      dist: float) -> tuple[float, float]:
+        """(gap [m], speed [m/s]) of a leader getNeighbors gives ``dist`` m ahead on a lane
+        beside: one coming on along a shared lane (``_oncoming``) stands where its front
+        will be in ONCOMING_TIME s, as a car on the twin of the lane beside
+        (``_oncoming_gap``)."""
+        v = self.api.vehicle
+        gap, speed = dist + self._min_gap(vehicle_id), float(v.getSpeed(leader_id))
+        if self._oncoming(vehicle_id, leader_id):
+            return gap - float(v.getLength(leader_id)) - ONCOMING_TIME * speed, 0.0
+        return gap, speed
+
+    def _oncoming(self, vehicle_id: str, leader_id: str) -> bool:
+        """Whether SUMO's leader of the vehicle comes towards it along a shared lane (its
+        lane has a bidirectional twin and it heads the other way). SUMO's ``getLeader``
+        gives such a car with its own speed, as if it drove away, and a gap to where its
+        rear would be, its length too long: the ego stood at 2.5 m by that gap with its
+        front at the other's (Berlin seed 3, car 22 on -178028204#9_2, "frontal")."""
+        v = self.api.vehicle
+        if not self._bidi(str(v.getLaneID(leader_id))):
+            return False
+        turn = abs(float(v.getAngle(leader_id)) - float(v.getAngle(vehicle_id))) % 360.0
+        return 90.0 < turn < 270.0
 
     def _oncoming_gap(self, vehicle_id: str, lane_id: str, target_id: str) -> float:
         """Gap [m] from the front bumper of the vehicle (on ``lane_id``) to the nearest car
