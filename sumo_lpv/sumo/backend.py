@@ -106,6 +106,12 @@ INTRUSION = 0.1
 # ended stuck (penetration study, share 1.0, density 120, seed 4, from 377 s)
 COOPERATE_SPEED = 2.0
 COOPERATE_DECEL = 1.5
+# m: a car ahead on a lane beside that shows it is changing into the vehicle's lane and
+# whose body is within this of the line has begun its change: a leader too, however fast
+# and near. Seen only at INTRUSION, fleet cars accelerating out of a queue drove into cars
+# changing slowly in front of them (penetration study, share 1.0, density 120, seed 2,
+# seven times: bg344 at 8.1 m/s into bg7 at 2.8 m/s on C6n1 at 279.9 s)
+CHANGE_UNDER_WAY = 0.4
 # s: a car coming towards the vehicle on the lane beside, where that lane is shared with
 # oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
 # that lane's leader, standing where it will be this long from now, for a change into it
@@ -519,8 +525,9 @@ class ApiBackend:
                        within: float) -> tuple[str, float, float] | None:
         """The nearest leader (getNeighbors) on the lanes beside lane ``index`` of ``edge``
         closer than ``within`` m whose body reaches INTRUSION m or more over the line into
-        that lane, or that waits to change into it (COOPERATE_SPEED): (ID, gap [m] from the
-        front bumper to its rear, speed [m/s]), or None."""
+        that lane, that has begun to change into it (CHANGE_UNDER_WAY) or that waits to
+        (COOPERATE_SPEED): (ID, gap [m] from the front bumper to its rear, speed [m/s]), or
+        None."""
         v = self.api.vehicle
         count = self._lane_count(edge)
         found = None
@@ -533,8 +540,10 @@ class ApiBackend:
                 if not 0.0 < gap < within:
                     continue
                 speed = float(v.getSpeed(other))
-                if self._over_the_line(other, -side, float(v.getWidth(other)),
-                                       v.getLaneID(other)) >= INTRUSION:
+                over = self._over_the_line(other, -side, float(v.getWidth(other)),
+                                           v.getLaneID(other))
+                if over >= INTRUSION or (over >= -CHANGE_UNDER_WAY
+                                         and self._shows_change(other, -side)):
                     found, within = (other, gap, speed), gap
                 elif speed < COOPERATE_SPEED and self._shows_change(other, -side):
                     if stopping is None:
