@@ -36,8 +36,13 @@ from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import (
     BLINKER,
+    CHANGE_UNDER_WAY,
     COOPERATE_DECEL,
     COOPERATE_SPEED,
+    INTRUSION,
+    NEIGHBOUR_LEADERS_LEFT,
+    NEIGHBOUR_LEADERS_RIGHT,
+    ONCOMING_TIME,
     ApiBackend,
     LaneVehicle,
     NeighbourLane,
@@ -236,6 +241,41 @@ def test_a_car_waiting_ahead_beside_to_change_in_is_let_in(wide_backend):
         wide_backend.step()
         v.setSignals("waiting", BLINKER[1])
     assert v.getSpeed("waiting") >= COOPERATE_SPEED and leader("me") == ("", math.inf)
+
+
+def test_a_car_ahead_beside_that_has_begun_to_change_in_is_a_leader(wide_backend):
+    """Three lanes: a car ahead on lane 0 at 3 m/s (too fast to be let in) blinking into
+    lane 1 is no leader of a car 10 m behind on lane 1 at 12 m/s while it keeps to its
+    lane's centre; with its body within CHANGE_UNDER_WAY of the line it is, and without
+    the blinker it is not until its body is INTRUSION over the line."""
+    v = wide_backend.api.vehicle
+    wide_backend.api.route.add("r", ["AB"])
+    for vid, lane, pos, speed in (("fast", 1, 55.0, 12.0), ("changing", 0, 70.0, 3.0)):
+        v.add(vid, "r", departLane=str(lane), departPos=str(pos), departSpeed=str(speed))
+        v.setLaneChangeMode(vid, 0)
+        v.setSpeed(vid, speed)
+    wide_backend.step()
+    (x0, y0), (x1, y1) = wide_backend.api.lane.getShape("AB_0")[:2]
+    heading = math.atan2(y1 - y0, x1 - x0)
+
+    def leader(over: float, blinks: bool) -> str:
+        """SUMO's "fast" leader with "changing" placed ``over`` m over the line."""
+        offset = over + 0.5 * float(wide_backend.api.lane.getWidth("AB_0")) \
+            - 0.5 * float(v.getWidth("changing"))
+        x, y = v.getPosition("changing")
+        v.moveToXY("changing", "AB", 0, x - offset * math.sin(heading),
+                   y + offset * math.cos(heading) - v.getLateralLanePosition("changing")
+                   * math.cos(heading), v.getAngle("changing"), keepRoute=2)
+        wide_backend.step()
+        assert v.getLateralLanePosition("changing") == pytest.approx(offset, abs=0.02)
+        v.setSignals("changing", BLINKER[1] if blinks else 0)
+        wide_backend.refresh()
+        return wide_backend.surroundings("fast", 100.0).leader_id
+
+    assert leader(-0.7, True) == ""
+    assert leader(-CHANGE_UNDER_WAY + 0.05, False) == ""
+    assert leader(-CHANGE_UNDER_WAY + 0.05, True) == "changing"
+    assert leader(INTRUSION + 0.05, False) == "changing"
 
 
 @pytest.mark.parametrize("gap", [-3.0, 0.0, 15.0])
@@ -955,10 +995,8 @@ def test_a_car_coming_on_along_a_shared_lane_beside_is_its_standing_leader(tmp_p
     on the track of the lane beside (CB's lane 0), 40 m ahead: it is that lane's leader,
     standing ONCOMING_TIME s nearer (getNeighbors does not give it at all), and no change
     into that lane begins; one on the ego's own track (CB's lane 1) is SUMO's leader, at
-    its speed."""
+    its speed, front to front."""
     import sumo_networks
-
-    from sumo_lpv.sumo.backend import ONCOMING_TIME
 
     net = sumo_networks.shared_lanes(tmp_path / "net")
     backend = ApiBackend("libsumo")
@@ -978,6 +1016,9 @@ def test_a_car_coming_on_along_a_shared_lane_beside_is_its_standing_leader(tmp_p
         backend.refresh()
         sur = backend.surroundings("me", 200.0)
         assert (sur.leader_id, sur.leader_speed) == ("same", 8.0)
+        # its gap front to front (getLeader's is its length longer)
+        fronts = abs(v.getPosition("same")[0] - v.getPosition("me")[0])
+        assert sur.leader_gap == pytest.approx(fronts, abs=0.3)
         (left,) = backend.neighbour_lanes("me")
         assert left.leader_speed == 0.0
         assert left.leader_gap == pytest.approx(40.0 - ONCOMING_TIME * 8.0, abs=1.0)
@@ -1047,3 +1088,28 @@ def test_a_two_lane_change_is_made_behind_the_cars_on_the_far_lane(tmp_path, fir
     changed = log[(log.edge == "BC") & (log.lane == 0)].iloc[0]
     assert changed.leader_id == "far2" and changed.leader_gap_m > 2.5
     assert (log.edge == "CD").any()
+
+
+@pytest.mark.parametrize("heading, bidi, gap, speed", [
+    (45.0, "-E_1", 30.0 + 2.5 - 5.0 - ONCOMING_TIME * 6.0, 0.0),  # coming on
+    (225.0, "-E_1", 30.0 + 2.5, 6.0),  # the same way
+    (45.0, "", 30.0 + 2.5, 6.0)])  # no shared lane
+def test_a_leader_beside_coming_on_along_a_shared_lane_stands_where_it_will_be(
+        heading, bidi, gap, speed):
+    """getNeighbors gave Berlin's car 22, coming towards the ego along the shared lane 2
+    (on the twin of the next edge's lane), as that lane's leader at its speed (seed 3): a
+    leader beside heading the other way on a lane with a twin stands where its front will
+    be in ONCOMING_TIME s; one heading the same way, or on a lane without a twin, is
+    taken as SUMO gives it (its distance plus the ego's minimum gap)."""
+    from types import SimpleNamespace
+
+    leaders = (NEIGHBOUR_LEADERS_LEFT, NEIGHBOUR_LEADERS_RIGHT)
+    vehicle = SimpleNamespace(
+        getNeighbors=lambda vid, mode: (("car", 30.0),) if mode in leaders else (),
+        getSpeed=lambda vid: 6.0, getLength=lambda vid: 5.0, getMinGap=lambda vid: 2.5,
+        getLaneID=lambda vid: "E_2", getAngle=lambda vid: heading if vid == "car" else 225.0)
+    lanes = SimpleNamespace(getBidiLane=lambda lane: bidi, getIDList=lambda: ["E_2"])
+    api = SimpleNamespace(vehicle=vehicle, lane=lanes,
+                          TraCIException=RuntimeError, FatalTraCIError=RuntimeError)
+    nearest = ApiBackend(api)._nearest_beside("ego", 1)
+    assert nearest[:2] == pytest.approx((gap, speed))

@@ -115,13 +115,14 @@ CHANGE_UNDER_WAY = 0.4
 # s: a car coming towards the vehicle on the lane beside, where that lane is shared with
 # oncoming traffic (SUMO's bidi lanes: Berlin's tram tracks, two-way left-turn lanes), is
 # that lane's leader, standing where it will be this long from now, for a change into it
-# (``ApiBackend._oncoming_gap``; getNeighbors does not give it). A fleet car changing into
+# (``ApiBackend._oncoming_gap``, where getNeighbors does not give it, and
+# ``_leader_ahead``, where it does, at its own speed). A fleet car changing into
 # lane 2 of Berlin's 178028203#2 (shared with -178028203#2) for its left turn was hit
 # head-on by a car coming on along it (fleet share 0.5, seed 3). On the vehicle's own
-# lane it is SUMO's getLeader's: SUMO's drivers coming on along a shared lane give way
-# (they change lanes); taken as standing leaders there, the ego stood facing them on
-# Berlin's 178028204#9.13 for 150 s while they waited for it (seed 3: 491.6 s against
-# 191.5 s)
+# lane it is SUMO's getLeader's, front to front (``_oncoming``): SUMO's drivers coming on
+# along a shared lane give way (they change lanes); taken as standing leaders there, the
+# ego stood facing them on Berlin's 178028204#9.13 for 150 s while they waited for it
+# (seed 3: 491.6 s against 191.5 s)
 ONCOMING_TIME = 4.0
 
 
@@ -308,6 +309,7 @@ class ApiBackend:
         # (None: unread; ``_lanes_into``)
         self._into: dict[str, list[tuple[str, float]]] | None = None
         self._twins: dict[str, str] = {}  # per lane: its bidirectional twin ('': none)
+        self._shared: bool | None = None  # whether the network has such lanes, read once
         # read once per SUMO step (``refresh`` forgets them): every planner of a fleet
         # watches the same lanes and lights, and SUMO changes them only in its step
         # (moveToXY and setSpeed act in the next one)
@@ -498,8 +500,8 @@ class ApiBackend:
             leader_id = leader[0]
             gap = float(leader[1]) + self._min_gap(vehicle_id)
             leader_speed = float(v.getSpeed(leader_id))
-            if self._oncoming(vehicle_id, leader_id):
-                gap -= float(v.getLength(leader_id))
+            if self._oncoming(vehicle_id, leader_id):  # front to front; its speed kept:
+                gap -= float(v.getLength(leader_id))  # standing, see ONCOMING_TIME
         lane_id = v.getLaneID(vehicle_id)
         edge, _, lane = lane_id.rpartition("_")  # lane IDs are edge_index
         index = int(lane) if lane else -1
@@ -761,8 +763,10 @@ class ApiBackend:
         gives such a car with its own speed, as if it drove away, and a gap to where its
         rear would be, its length too long: the ego stood at 2.5 m by that gap with its
         front at the other's (Berlin seed 3, car 22 on -178028204#9_2, "frontal")."""
+        if self._shared is None:
+            self._shared = any(self._bidi(lane) for lane in self.api.lane.getIDList())
         v = self.api.vehicle
-        if not self._bidi(str(v.getLaneID(leader_id))):
+        if not self._shared or not self._bidi(str(v.getLaneID(leader_id))):
             return False
         turn = abs(float(v.getAngle(leader_id)) - float(v.getAngle(vehicle_id))) % 360.0
         return 90.0 < turn < 270.0
