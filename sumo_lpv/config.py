@@ -56,7 +56,7 @@ class PlannerConfig:
     max_jerk: float = 3.0  # m/s^3
     emergency_jerk: float = 20.0  # m/s^3, how fast emergency braking builds up
     min_gap: float = 2.5  # m, bumper to bumper when standing behind a leader
-    time_headway: float = 1.2  # s
+    time_headway: float = 1.2  # s of its own speed in the gap to a leader it follows
     stop_line_margin: float = 1.5  # m between front bumper and stop line when waiting
     horizon: float = 200.0  # m of route looked at ahead
     curvature_smoothing: float = 4.0  # m, window of the curvature estimate

@@ -3,9 +3,10 @@
 Which vehicles: with ``fleet.share`` each background vehicle joins when SUMO inserts it
 with that probability, drawn from (seed, vehicle ID) so that the choice does not depend on
 the order of insertion; with ``fleet.count`` inserted vehicles join while the fleet is
-smaller than the count. A vehicle leaves when SUMO reports it arrived or removed, or when
-it stands at the end of its route (it is then handed back to SUMO's driver, which ends
-its trip).
+smaller than the count. A vehicle leaves when SUMO reports it arrived or removed, or on
+its route's last edge, where it would begin to glide to a stop at the route's end
+(``FleetDriver.near_end``), or standing there: it is then handed back to SUMO's driver,
+which drives it to the end of its route and ends its trip as SUMO's drivers end theirs.
 
 Every fleet vehicle is a ``FleetDriver``: its reference path from its SUMO route, its
 planner, plant and lane plan (``lane_change.LanePlan``: planned changes where the gaps
@@ -42,16 +43,18 @@ from sumo_lpv.config import Scenario
 from sumo_lpv.control.base import Controller
 from sumo_lpv.control.cascade import LPVCascade
 from sumo_lpv.control.registry import make_controller
-from sumo_lpv.ego import EgoDriver, path_shaping, reference_path
+from sumo_lpv.ego import COMPLETION_DISTANCE, EgoDriver, path_shaping, reference_path
 from sumo_lpv.fleet_loop import FleetLoop, cascade_loop
 from sumo_lpv.lane_change import LanePlan
 from sumo_lpv.planning.reference_path import ReferencePath
+from sumo_lpv.planning.speed_profile import STOP_ENGAGE
 from sumo_lpv.sumo.backend import SumoBackend
 from sumo_lpv.sumo.fleet_sumo import FleetSumo
 from sumo_lpv.vehicle import BodyGeometry, VehicleParams
 
 TRIPINFO = "tripinfo.xml"  # SUMO's trip records of a run, beside trajectory.csv
 VCLASS = "passenger"  # the lanes a fleet vehicle's path and lane plan may use
+HANDOVER_OFFSET = 0.3  # m
 
 
 def chosen(vehicle_id: str, seed: int, share: float) -> bool:
@@ -66,6 +69,23 @@ class FleetDriver(EgoDriver):
 
     slot: int = -1  # its slot in ``loop``, -1 when its InnerLoop runs it
     loop: FleetLoop | None = None
+    last_edge: str = ""  # its route's
+
+    @property
+    def near_end(self) -> bool:
+        """On its route's last edge, as near its end as it would begin to glide to a stop
+        there (``speed_profile.advance``: STOP_ENGAGE of max_decel) plus COMPLETION_DISTANCE,
+        in its lane (no change under way, SUMO's position within HANDOVER_OFFSET of the
+        lane's centre). SUMO's drivers pass the end of their route at their speed and their trip
+        ends there; gliding to a stop at it from 120 m off, fleet cars held the lane behind
+        them (one lane, queues leaving a green onto a 150 m edge where their routes ended:
+        every car behind slowed to the one arriving ahead, 2.6-3.6 s per car at the light
+        against SUMO's drivers' 1.7 s)."""
+        sur, v = self.sur, self.speed
+        glide = v * v / (2.0 * STOP_ENGAGE * self.planner_config.max_decel)
+        return (sur.edge == self.last_edge and not self._change_side
+                and abs(sur.lateral_offset) < HANDOVER_OFFSET
+                and self.path.length - self.s <= glide + COMPLETION_DISTANCE)
 
     def follow(self, path: ReferencePath) -> None:
         """``EgoDriver.follow``, and its slot of the fleet's loop bound to the new path."""
@@ -166,7 +186,7 @@ class Fleet:
                 self._leave(vehicle_id, sim_time, "arrived")
         self._count_collisions(sim_time)
         for member in list(self.active):
-            if member.driver.finished:
+            if member.driver.finished or member.driver.near_end:
                 self.sumo.release(member.driver.vehicle_id)
                 self._leave(member.driver.vehicle_id, sim_time, "finished")
         for vehicle_id in inserted:
@@ -201,6 +221,7 @@ class Fleet:
                          body.cog_to_rear(self.params))
         driver = FleetDriver(self.backend, vehicle_id, path, self._controller(), self.params,
                              self.planner_config, body, net=self.net, lanes=lanes)
+        driver.last_edge = route[-1]
         driver.join(dt, self.sumo.speed(vehicle_id))
         if isinstance(driver.controller, LPVCascade):
             if self._loop is None:

@@ -56,12 +56,17 @@ def signalled(folder: Path, red_s: int = 45, green_s: int = 60) -> Path:
     nodes = [Node("A", 0, 0, "priority"), Node("B", 150, 0, "traffic_light"),
              Node("C", 300, 0, "priority")]
     edges = [Edge("AB", "A", "B", 1, 13.89), Edge("BC", "B", "C", 1, 13.89)]
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "signalled.tll.xml").write_text(
+    _red_then_green(folder / "signalled.tll.xml", red_s, green_s)
+    return _build(folder, "signalled", nodes, edges)
+
+
+def _red_then_green(tll: Path, red_s: int, green_s: int) -> None:
+    """A program for the one-link light at node B: red, green, 3 s amber."""
+    tll.parent.mkdir(parents=True, exist_ok=True)
+    tll.write_text(
         '<tlLogics>\n<tlLogic id="B" type="static" programID="test" offset="0">\n'
         f'  <phase duration="{red_s}" state="r"/>\n  <phase duration="{green_s}" state="G"/>\n'
         '  <phase duration="3" state="y"/>\n</tlLogic>\n</tlLogics>\n')
-    return _build(folder, "signalled", nodes, edges)
 
 
 def grid3(folder: Path) -> Path:
@@ -275,6 +280,19 @@ def swap_lanes(folder: Path, length: float = 150.0) -> Path:
              '<edge id="CF" from="C" to="F" numLanes="1" speed="13.89"/>\n'
              '<edge id="GH" from="G" to="H" numLanes="1" speed="13.89"/>')
     return _netconvert(folder, "swap_lanes", nodes, edges, "--no-turnarounds", "true")
+
+
+def signal_queue(folder: Path, red_s: int = 60, green_s: int = 40) -> Path:
+    """A one-lane road A->B (300 m) with a traffic light at B (red for ``red_s`` s first,
+    then green for ``green_s`` s), B->C (150 m) on, 13.89 m/s; apart from them a one-lane
+    road G->H (2000 m) for an ego out of the way."""
+    nodes = [Node("A", 0, 0, "priority"), Node("B", 300, 0, "traffic_light"),
+             Node("C", 450, 0, "priority"), Node("G", 0, 500, "priority"),
+             Node("H", 2000, 500, "priority")]
+    edges = [Edge("AB", "A", "B", 1, 13.89), Edge("BC", "B", "C", 1, 13.89),
+             Edge("GH", "G", "H", 1, 13.89)]
+    _red_then_green(folder / "signal_queue.tll.xml", red_s, green_s)
+    return _build(folder, "signal_queue", nodes, edges)
 
 
 def two_lane_move(folder: Path) -> Path:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -10,8 +13,10 @@ from sumo_lpv.batch.report import write_report
 from sumo_lpv.batch.runner import run_study
 from sumo_lpv.batch.study import load_study
 from sumo_lpv.columns import FLEET_COLUMNS, FLEET_SUMMARY_KEYS
-from sumo_lpv.config import ConfigError, load_scenario
+from sumo_lpv.config import ConfigError, PlannerConfig, load_scenario
+from sumo_lpv.ego import COMPLETION_DISTANCE
 from sumo_lpv.fleet import chosen
+from sumo_lpv.planning.speed_profile import STOP_ENGAGE
 from sumo_lpv.run import execute
 from sumo_lpv.sumo.backend import ApiBackend
 from sumo_lpv.sumo.traffic import random_traffic
@@ -57,14 +62,21 @@ def test_vehicles_enter_and_leave_the_fleet_mid_run(fleet_run):
     assert (vehicles["joined_s"] > 30).any()  # inserted later, joined then
     left = vehicles[vehicles["left_because"] != "running"]
     assert len(left) >= 3 and (left["left_s"] < DURATION - 20).all()
-    # a vehicle that left has no rows after it left; one that finished drove its route
+    # a vehicle that left has no rows after it left; one that finished drove its route up
+    # to where it was handed back to SUMO's driver, before it would glide to a stop
     last_row = trajectory.groupby("vehicle_id")["time_s"].max()
     for _, v in left.iterrows():
         assert last_row[v["vehicle_id"]] < v["left_s"]
     finished = vehicles[vehicles["left_because"] == "finished"]
-    assert (finished["distance_m"] > finished["route_length_m"] - 10).all()
-    # SUMO's trip records: the fleet's finished trips are the automated ones
-    assert summary["traffic_automated_trips"] == len(finished)
+    planner = PlannerConfig()
+    handover = (planner.max_speed ** 2 / (2 * STOP_ENGAGE * planner.max_decel)
+                + COMPLETION_DISTANCE)
+    assert (finished["distance_m"] > finished["route_length_m"] - handover - 10.0).all()
+    # SUMO's trip records: the fleet's finished trips are the automated ones, each ended
+    # by SUMO's driver on its last edge or still under way there (behind a queue)
+    trips, unfinished = (summary["traffic_automated_trips"],
+                         summary["traffic_automated_unfinished"])
+    assert 0 < trips <= len(finished) <= trips + unfinished
     assert summary["traffic_automated_mean_time_loss_s"] >= 0
     assert summary["traffic_human_trips"] + summary["traffic_human_unfinished"] > 0
 
@@ -206,3 +218,47 @@ def test_lanes_read_once_per_step_are_what_sumo_has_on_them(networks, tmp_path):
         assert gone not in [v.vehicle_id for v in backend.lane_vehicles(lane)]
     finally:
         backend.close()
+
+
+def _stop_line_headways(fcd) -> list[float]:
+    """Seconds between the fronts of successive vehicles leaving lane AB_0 (the stop line
+    at B), from SUMO's FCD output."""
+
+    lane, crossed = {}, {}
+    for step in ET.parse(fcd).getroot().iter("timestep"):
+        for vehicle in step.iter("vehicle"):
+            vid, now = vehicle.get("id"), vehicle.get("lane")
+            if lane.get(vid) == "AB_0" and now != "AB_0" and vid not in crossed:
+                crossed[vid] = float(step.get("time"))
+            lane[vid] = now
+    times = sorted(crossed.values())
+    return [b - a for a, b in itertools.pairwise(times)]
+
+
+@pytest.mark.slow
+def test_a_fleet_queue_leaves_a_green_light_as_fast_as_sumo_s_drivers(tmp_path):
+    """On signal_queue, 12 cars queue at B's red and leave on its green onto BC, where
+    their routes end: the mean headway at the stop line of a fleet of all twelve is within
+    15 % of SUMO's drivers' in the same traffic. Fleet cars set off only once the gap to one
+    setting off ahead had grown by their time headway at its speed (2.8 s per car), and
+    glided to a stop at the end of their route, the cars behind with them (2.6-3.6 s)."""
+    import sumo_networks
+
+    net = sumo_networks.signal_queue(tmp_path / "net", red_s=80, green_s=40)
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text('<routes>\n<route id="r" edges="AB BC"/>\n<flow id="q" route="r" '
+                      'begin="1" end="45" number="12" departSpeed="max"/>\n</routes>\n')
+    mean = {}
+    for fleet in (0, 12):
+        fcd = tmp_path / f"fcd_{fleet}.xml"
+        scenario = load_scenario(net, {
+            "density": 0.0, "routes": [str(routes)], "duration": 140.0,
+            "fleet": {"count": fleet}, "ego": {"route": ["GH"]}, "output": {"plots": False},
+            "sumo": {"extra_args": ["--fcd-output", str(fcd)]}})
+        summary = execute(scenario, tmp_path / f"run_{fleet}").summary
+        assert summary["collisions"] == summary.get("fleet_collisions", 0) == 0
+        headways = _stop_line_headways(fcd)
+        assert len(headways) == 11  # all twelve left on the one green
+        mean[fleet] = float(np.mean(headways))
+    assert 1.4 < mean[0] < 2.0  # SUMO's drivers, as measured
+    assert mean[12] <= 1.15 * mean[0]

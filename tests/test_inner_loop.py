@@ -22,6 +22,8 @@ from sumo_lpv.planning.local_planner import (
     LocalPlanner,
     Traffic,
     envelope_target,
+    follow_target,
+    speed_behind,
 )
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.planning.slip import SteadySlip
@@ -99,14 +101,35 @@ def test_envelope_reaches_a_stop_between_grid_points_exactly():
     cap = np.full(len(grid), 10.0)
     decel, stop = 1.2, 100.4
     for s in (20.0, 60.0, 95.0, 99.9):
-        v_here = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                 0.0)[2]
+        v_here = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0)[2]
         allowed = np.sqrt(2.0 * decel * (stop - s))
         assert v_here <= min(10.0, allowed) + 1e-9
         assert v_here >= min(10.0, np.sqrt(2.0 * decel * (stop - np.ceil(s)))) - 1e-9
-    _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, np.zeros((0, 2)),
-                                   decel, 0.0)
+    _, _, beyond = envelope_target(grid, cap, 101.0, 0.0, 200.0, stop, decel, 0.0)
     assert beyond == 0.0
+
+
+def test_following_keeps_the_time_headway_on_its_own_speed_and_sets_off_with_the_leader():
+    """speed_behind is Krauss's safe speed (v T + v^2/2d = room + v_l^2/2d); following at
+    the leader's speed with gap min_gap + T v asks for no acceleration; behind a leader
+    setting off from rest the car sets off at once, and closes on a leader as fast as it
+    with room to spare."""
+    decel, headway, preview = 2.4, 1.2, 0.8
+    for room, leader in ((0.0, 0.0), (3.0, 2.0), (10.0, 0.0), (40.0, 13.0)):
+        v = speed_behind(room, leader, decel, headway)
+        assert v * headway + v * v / (2 * decel) == pytest.approx(
+            room + leader * leader / (2 * decel), abs=1e-9)
+    for v in (1.0, 5.0, 13.0):
+        v_env, a_env, now = follow_target(headway * v, v, v, decel, headway, preview)
+        assert v_env == pytest.approx(v) and now == pytest.approx(v)
+        assert a_env == pytest.approx(0.0)
+    v_env, a_env, now = follow_target(0.2, 1.0, 0.0, decel, headway, preview)
+    assert v_env > 0.3 and a_env > 0.0
+    v_env, a_env, _ = follow_target(30.0, 10.0, 10.0, decel, headway, preview)
+    assert v_env > 10.0 and a_env == pytest.approx(0.0)
+    # closing on a slower one: the target is read where the car will be, lower than now
+    v_env, a_env, now = follow_target(30.0, 5.0, 12.0, decel, headway, preview)
+    assert v_env < now and a_env < 0.0
 
 
 def test_the_envelope_keeps_its_time_to_a_place_where_it_waits():
@@ -115,15 +138,13 @@ def test_the_envelope_keeps_its_time_to_a_place_where_it_waits():
     decel, stop = 2.4, 100.0
     wait_area = stop + WAIT_AREA_GAP
     for s in (60.0, 80.0, 90.0, 95.0, 98.0, 99.5):
-        plain = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                0.0)[2]
-        waiting = envelope_target(grid, cap, s, 0.0, 200.0, stop, np.zeros((0, 2)), decel,
-                                  0.0, wait_area)[2]
+        plain = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0)[2]
+        waiting = envelope_target(grid, cap, s, 0.0, 200.0, stop, decel, 0.0,
+                                  wait_area)[2]
         assert waiting <= (wait_area - s) / WAIT_APPROACH_TIME + 1e-9
         assert waiting <= plain + 1e-9
     # far from it, only the braking curve and the cap count
-    far = envelope_target(grid, cap, 20.0, 0.0, 200.0, stop, np.zeros((0, 2)), decel, 0.0,
-                          wait_area)[2]
+    far = envelope_target(grid, cap, 20.0, 0.0, 200.0, stop, decel, 0.0, wait_area)[2]
     assert far == 13.0
 
 

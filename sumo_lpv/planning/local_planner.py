@@ -2,11 +2,12 @@
 
 At the kinematic rate (every ``update``) it turns what the ego sees into an envelope over
 the next ``horizon`` metres of its path: the lane speed limits, a lateral-acceleration
-limit on curvature, the leader (safe gap and time headway), the traffic light ahead (stop
-at the stop line on red, and on amber when it can stop comfortably) and the end of the
-route. A virtual reference car then follows that envelope with acceleration and jerk
-limits (``speed_profile.advance``) at the inner rate, reading the envelope as it was at
-the last update; its pose on the path, with the steady-state sideslip, is the reference.
+limit on curvature, the traffic light ahead (stop at the stop line on red, and on amber
+when it can stop comfortably) and the end of the route, and the leader (Krauss's safe
+speed, in the leader's moving frame: ``follow_target``). A virtual reference car then
+follows that target with acceleration and jerk limits (``speed_profile.advance``) at the
+inner rate, reading it as it was at the last update; its pose on the path, with the
+steady-state sideslip, is the reference.
 Positions are arc lengths of the ego's CoG path.
 """
 
@@ -77,17 +78,47 @@ class PlannerLimits(NamedTuple):
     end_margin: float = 1.0  # m before the end of the path
 
 
+@njit(cache=True, inline="always")
+def speed_behind(room, leader_speed, decel, headway):
+    """The highest speed [m/s] ``room`` m short of where the car would stand behind its
+    leader from which, driving on for ``headway`` s and then braking with ``decel``
+    [m/s^2], it stops behind the leader braking with ``decel`` from ``leader_speed``:
+    v T + v^2 / 2d <= room + v_l^2 / 2d, Krauss's safe speed (SUMO's own car-following
+    model). Following at the leader's speed, the gap is min_gap + T v."""
+    reach = leader_speed * leader_speed + 2.0 * decel * room
+    if reach <= 0.0:
+        return 0.0
+    lag = decel * headway
+    return np.sqrt(lag * lag + reach) - lag
+
+
 @njit(cache=True)
-def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, preview,
-                    wait_area=np.inf):
+def follow_target(room, leader_speed, v, decel, headway, preview):
+    """(v_env [m/s], a_env [m/s^2], speed allowed now [m/s]) of following a leader ``room``
+    m ahead of where the car would stand behind it, for a car at ``v``: ``speed_behind``,
+    read where the car will be relative to the leader ``v preview`` s on, and its rate as
+    the room changes at v_l - v. Read in the leader's moving frame, not as a fixed braking
+    curve of the envelope: there the constraint of a leader setting off read as braking
+    (a_env < 0, about -d v / (v + d T)), and with the time headway on the leader's speed a
+    car stood until the gap had grown by T v_l: queues left a green light at 2.8 s per car
+    against SUMO's drivers' 1.7 s, each car setting off 1.7 s after the one ahead against
+    their 0.3-0.6 s, and kept 2.2 s gaps where they planned 1.2 s (one lane, a 30 s green,
+    1800 vehicles/h)."""
+    ahead = room - max(v - leader_speed, 0.0) * preview
+    v_env = speed_behind(ahead, leader_speed, decel, headway)
+    a_env = decel * (leader_speed - v) / (v_env + decel * headway)
+    return v_env, a_env, speed_behind(room, leader_speed, decel, headway)
+
+
+@njit(cache=True)
+def envelope_target(s_grid, cap, s, v, horizon, stop_at, decel, preview, wait_area=np.inf):
     """Plan the envelope over ``horizon`` m from the reference car at (s [m], v [m/s]).
 
     ``cap`` is the speed cap per point of ``s_grid``; the envelope stops at ``stop_at``
     (v^2 <= 2 decel (stop_at - s), exact between grid points), keeps WAIT_APPROACH_TIME s
-    from ``wait_area`` [m] (v <= (wait_area - s) / WAIT_APPROACH_TIME), reaches each
-    ``followed`` (target position [m], speed [m/s]) row's speed at its position and can slow
-    down with ``decel`` for all of that (``limit_backward``). Returns (v_env, a_env) as the
-    car reads it ``v preview`` m ahead (``read_envelope``), and the envelope speed at ``s``.
+    from ``wait_area`` [m] (v <= (wait_area - s) / WAIT_APPROACH_TIME) and can slow down
+    with ``decel`` for all of that (``limit_backward``). Returns (v_env, a_env) as the car
+    reads it ``v preview`` m ahead (``read_envelope``), and the envelope speed at ``s``.
     """
     lo = max(np.searchsorted(s_grid, s) - 1, 0)
     hi = min(np.searchsorted(s_grid, s + horizon) + 1, len(s_grid))
@@ -98,9 +129,6 @@ def envelope_target(s_grid, cap, s, v, horizon, stop_at, followed, decel, previe
         bound[i] = min(cap[lo + i] * cap[lo + i], 2.0 * decel * max(stop_at - x, 0.0))
         if wait_area < np.inf:
             bound[i] = min(bound[i], (max(wait_area - x, 0.0) / WAIT_APPROACH_TIME) ** 2)
-        for j in range(followed.shape[0]):
-            target, speed = followed[j, 0], followed[j, 1]
-            bound[i] = min(bound[i], max(speed * speed + 2.0 * decel * (target - x), 0.0))
     v2 = np.maximum(limit_backward(grid, bound, decel), 0.0)
     v_env, a_env = read_envelope(grid, v2, s, s + v * preview)
     return v_env, a_env, envelope_at(grid, v2, s)[0]
@@ -171,21 +199,28 @@ def plan_target(plan, c):
             if not c.yield_wait_only:
                 glide_at = min(glide_at, line)
                 wait_area = line + WAIT_AREA_GAP
-    # leaders (ahead, and on the lane changed to, so the change merges behind them):
-    # reach their speed at gap min_gap + T v_leader; a standing leader is a stop
-    followed = np.empty((2, 2))
-    n = 0
+    # a standing leader is a stop
     for gap, speed in ((c.leader_gap, c.leader_speed), (c.side_gap, c.side_speed)):
-        if gap < np.inf:
-            followed[n, 0] = c.s_ego + gap - lim.min_gap - lim.time_headway * speed
-            followed[n, 1] = speed
-            n += 1
-            if speed < 0.1:
-                stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
-                glide_at = min(glide_at, c.s_ego + gap - lim.min_gap)
+        if gap < np.inf and speed < 0.1:
+            stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
+            glide_at = min(glide_at, c.s_ego + gap - lim.min_gap)
+    planned_decel, preview = 0.8 * lim.speed.max_decel, preview_time(lim.speed)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
-                                           followed[:n], 0.8 * lim.speed.max_decel,
-                                           preview_time(lim.speed), wait_area)
+                                           planned_decel, preview, wait_area)
+    # leaders (ahead, and on the lane changed to, so the change merges behind them): the
+    # target that asks for less acceleration, the envelope's or following one's. The one on
+    # the lane changed to is followed T v_l farther back: followed as the leader ahead, a
+    # car waiting to change behind one crept up to it as it crept to its own wait, and two
+    # cars swapping lanes then each stood for the other (swap_lanes, 20 s lost)
+    gain = lim.speed.speed_gain
+    for gap, speed, held in ((c.leader_gap, c.leader_speed, 0.0),
+                             (c.side_gap, c.side_speed, lim.time_headway * c.side_speed)):
+        if gap < np.inf:
+            v_f, a_f, v_now = follow_target(c.s_ego + gap - lim.min_gap - held - s, speed, v,
+                                            planned_decel, lim.time_headway, preview)
+            if a_f + gain * (v_f - v) < a_env + gain * (v_env - v):
+                v_env, a_env = v_f, a_f
+            v_here = min(v_here, v_now)
     # emergency: the reference is already faster than the envelope allows here
     decel = lim.emergency_decel if v > v_here + 0.5 else lim.speed.max_decel
     target = plan.target

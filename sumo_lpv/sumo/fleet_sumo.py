@@ -48,8 +48,8 @@ class FleetSumo:
         return int(self.api.vehicle.getLaneIndex(vehicle_id))
 
     def release(self, vehicle_id: str) -> None:
-        """Hand a vehicle standing at the end of its route back to SUMO's driver (its own
-        speed and lane-change modes, its own speed), which drives it to its arrival: SUMO
+        """Hand a vehicle at the end of its route back to SUMO's driver (its own speed and
+        lane-change modes, its own speed), which drives it to its arrival: SUMO
         ends its trip as any other. Not removed by TraCI: removing such a vehicle as
         arrived (``vehicle.remove``, REMOVE_ARRIVED) crashed SUMO (SIGSEGV) in the next
         step, reproducibly, with libsumo and with TraCI (penetration study, session 26:
