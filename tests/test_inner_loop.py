@@ -132,6 +132,34 @@ def test_following_keeps_the_time_headway_on_its_own_speed_and_sets_off_with_the
     assert v_env < now and a_env < 0.0
 
 
+@pytest.mark.parametrize("speed, follower_speeds", [
+    (0.0, (0.3, 1.0, 2.0, 3.0, 3.3)),  # both set off, the follower faster (R4w2)
+    (2.9, (8.1, 7.6, 7.0, 6.4, 5.9))])  # a follower coming past (C6n3)
+def test_a_changer_with_a_faster_follower_alongside_on_the_target_lane_stops(
+        speed, follower_speeds):
+    """A car changing lane with a follower on the target lane alongside (side_gap below
+    zero, as ``ApiBackend._target_lane_constraint`` gives it) and faster than it: the
+    reference never speeds up and has all but stopped within 2.5 s; it drops behind, not
+    beside it (the move over follows the path, so a car that drives on moves over). With
+    a rate read where no stop keeps the room, the first sped up to 1.1 m/s and the second
+    kept 2.2 m/s: bg121 and bg104 of ``follow_target``'s docstring, to the 0.1 m/s."""
+    n = 201
+    path = ReferencePath(np.column_stack([np.linspace(0.0, 200.0, n), np.zeros(n)]),
+                         np.full(n, 8.33), ("e",) * n, (0,) * n)
+    planner = LocalPlanner(path, planner_limits(PlannerConfig()), None, 0.01, s0=20.0)
+    planner.car[:] = (20.0, speed, 0.0)
+    speeds = []
+    for k in range(25):  # 2.5 s, replanned every 0.1 s
+        s, v = float(planner.car[0]), float(planner.car[1])
+        planner.update(s, v, Traffic(leader_gap=float("inf"), leader_speed=0.0,
+                                     side_gap=-12.0, side_speed=follower_speeds[k // 5]))
+        for _ in range(10):
+            planner.step()
+        speeds.append(float(planner.car[1]))
+    assert max(speeds) <= speed + 1e-9
+    assert speeds[-1] < 0.1
+
+
 def test_the_envelope_keeps_its_time_to_a_place_where_it_waits():
     grid = np.arange(0.0, 300.0, 1.0)
     cap = np.full(len(grid), 13.0)

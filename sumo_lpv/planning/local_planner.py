@@ -103,10 +103,15 @@ def follow_target(room, leader_speed, v, decel, headway, preview):
     car stood until the gap had grown by T v_l: queues left a green light at 2.8 s per car
     against SUMO's drivers' 1.7 s, each car setting off 1.7 s after the one ahead against
     their 0.3-0.6 s, and kept 2.2 s gaps where they planned 1.2 s (one lane, a 30 s green,
-    1800 vehicles/h)."""
+    1800 vehicles/h). Where not even a stop keeps the room (v_env 0: the car is already
+    nearer than it could stop behind the leader, or a follower on the lane a change goes to
+    is alongside, room far below zero), there is no rate: read as one, (v_l - v) / T made
+    a slow changer speed up beside a faster follower and move over into its side
+    (penetration study, share 1.0, density 120, seed 4: bg121 from 0 to 1.1 m/s on R4w2
+    while bg263 set off beside it, 300.1 s; bg104 into bg440 on C6n3, 282.6 s)."""
     ahead = room - max(v - leader_speed, 0.0) * preview
     v_env = speed_behind(ahead, leader_speed, decel, headway)
-    a_env = decel * (leader_speed - v) / (v_env + decel * headway)
+    a_env = decel * (leader_speed - v) / (v_env + decel * headway) if v_env > 0.0 else 0.0
     return v_env, a_env, speed_behind(room, leader_speed, decel, headway)
 
 
