@@ -966,7 +966,8 @@ def test_a_car_coming_into_the_lane_two_over_from_the_edge_before_is_its_followe
         tmp_path):
     """On two_lane_move a car on BC_0 (front 30 m in), one on AB 16 m before its end, whose
     lane leads into BC_2: asked for the lanes two over, BC_2 has that one as its follower,
-    its front the rest of AB, the link through B and the car's place on BC from its rear."""
+    its front the rest of AB, the link through B and the car's place on BC from its rear;
+    moved onto the link's internal lane, it still is (the rest of the link)."""
     import sumo_networks
 
     net = sumo_networks.two_lane_move(tmp_path / "net")
@@ -986,6 +987,15 @@ def test_a_car_coming_into_the_lane_two_over_from_the_edge_before_is_its_followe
         over = next(n for n in backend.neighbour_lanes("me", 2) if n.lane_index == 2)
         assert over.follower_gap == pytest.approx(16.0 + link + (30.0 - 5.0), abs=0.05)
         assert over.leader_gap == math.inf
+        # in the junction, on the link's internal lane 1 m from its end
+        via = backend.api.lane.getLinks("AB_0")[0][4]
+        v.moveTo("up", via, float(backend.api.lane.getLength(via)) - 1.0)
+        backend.step()
+        assert v.getLaneID("up") == via
+        over = next(n for n in backend.neighbour_lanes("me", 2) if n.lane_index == 2)
+        rest = float(backend.api.lane.getLength(via)) - float(v.getLanePosition("up"))
+        assert over.follower_gap == pytest.approx(rest + link - float(
+            backend.api.lane.getLength(via)) + (30.0 - 5.0), abs=0.05)
     finally:
         backend.close()
 

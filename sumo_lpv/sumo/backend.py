@@ -305,7 +305,7 @@ class ApiBackend:
         # per internal lane: the normal lane it leads to and the metres of internal lanes
         # after it on the way there (None: it leads nowhere)
         self._after_junction: dict[str, tuple[str, float] | None] = {}
-        # per normal lane: the normal lanes with a link into it and that link's length [m]
+        # per normal lane: the lanes leading into it and the metres from their ends to it
         # (None: unread; ``_lanes_into``)
         self._into: dict[str, list[tuple[str, float]]] | None = None
         self._twins: dict[str, str] = {}  # per lane: its bidirectional twin ('': none)
@@ -716,9 +716,10 @@ class ApiBackend:
         """As ``_nearest_beside`` on lane ``other_id`` of the edge of the vehicle's
         ``lane_id``, by the distances of the fronts to the lanes' end (the lanes of an edge
         run side by side): a car alongside is a leader or follower with a negative gap.
-        Followers also on the lanes leading into ``other_id`` (``_lanes_into``), as
-        getNeighbors looks back across edges on the lane beside: near an edge's start, a
-        car coming on from the edge before would be no follower. None when SUMO does not
+        Followers also on the lanes leading into ``other_id``, on the edge before and in the
+        junction (``_lanes_into``), as getNeighbors looks back across edges on the lane
+        beside: near an edge's start, a car coming on from the edge before would be no
+        follower. None when SUMO does not
         list the vehicle on ``lane_id`` (not known, not free)."""
         me = self._as_listed(vehicle_id, lane_id)
         if me is None:
@@ -731,9 +732,9 @@ class ApiBackend:
                 follower = min(follower, (car.to_lane_end - me.to_lane_end - me.length,
                                           car.speed))
         rear = self._lane_length(other_id) - me.to_lane_end - me.length
-        for before, link in self._lanes_into(other_id):  # m from that lane's start
+        for before, after in self._lanes_into(other_id):  # m from that lane's start
             for car in self.lane_vehicles(before):
-                follower = min(follower, (car.to_lane_end + link + rear, car.speed))
+                follower = min(follower, (car.to_lane_end + after + rear, car.speed))
         return (*leader, *follower)
 
     def _bidi(self, lane_id: str) -> str:
@@ -796,14 +797,29 @@ class ApiBackend:
                     None)
 
     def _lanes_into(self, lane_id: str) -> list[tuple[str, float]]:
-        """The normal lanes with a link into normal lane ``lane_id`` and the link's length
-        [m] (its internal lanes), from every lane's getLinks, read once."""
+        """The lanes that lead into normal lane ``lane_id``, each with the metres from its
+        end to that lane's start: the normal lanes with a link into it (the link's length,
+        its internal lanes) and those internal lanes (the ones after each), from every
+        lane's getLinks, read once. A car in the junction was no follower of the lane two
+        over: bg1202 began a two-lane move on C7s3 at about 786.5 s as bg728 came out of
+        the junction 15 m behind at 5.5-6 m/s onto the far lane, and was hit there
+        (penetration study, share 1.0, density 120, seed 2, 790.3 s)."""
         if self._into is None:
             self._into = {}
-            for lane in self.api.lane.getIDList():
-                if not lane.startswith(":"):
-                    for link in self.api.lane.getLinks(lane):
-                        self._into.setdefault(link[0], []).append((lane, float(link[7])))
+            lanes = self.api.lane
+            for lane in lanes.getIDList():
+                if lane.startswith(":"):
+                    continue
+                for link in lanes.getLinks(lane):
+                    into = self._into.setdefault(link[0], [])
+                    rest = float(link[7])
+                    into.append((lane, rest))
+                    via = link[4]
+                    while via.startswith(":"):  # the link's internal lanes, in turn
+                        rest = max(rest - self._lane_length(via), 0.0)
+                        into.append((via, rest))
+                        onward = lanes.getLinks(via)
+                        via = onward[0][0] if onward else ""
         return self._into.get(lane_id, [])
 
     def _contested(self, vehicle_id: str, lane_id: str, beyond_id: str, towards: int) -> bool:
