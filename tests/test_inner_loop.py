@@ -134,7 +134,8 @@ def test_following_keeps_the_time_headway_on_its_own_speed_and_sets_off_with_the
 
 @pytest.mark.parametrize("speed, follower_speeds", [
     (0.0, (0.3, 1.0, 2.0, 3.0, 3.3)),  # both set off, the follower faster (R4w2)
-    (2.9, (8.1, 7.6, 7.0, 6.4, 5.9))])  # a follower coming past (C6n3)
+    (2.9, (8.1, 7.6, 7.0, 6.4, 5.9)),  # a follower coming past (C6n3)
+    (2.7, (15.2, 14.9, 14.6, 14.3, 14.0))])  # a fast one coming on (R4w0)
 def test_a_changer_with_a_faster_follower_alongside_on_the_target_lane_stops(
         speed, follower_speeds):
     """A car changing lane with a follower on the target lane alongside (side_gap below
@@ -142,7 +143,9 @@ def test_a_changer_with_a_faster_follower_alongside_on_the_target_lane_stops(
     reference never speeds up and has all but stopped within 2.5 s; it drops behind, not
     beside it (the move over follows the path, so a car that drives on moves over). With
     a rate read where no stop keeps the room, the first sped up to 1.1 m/s and the second
-    kept 2.2 m/s: bg121 and bg104 of ``follow_target``'s docstring, to the 0.1 m/s."""
+    kept 2.2 m/s: bg121 and bg104 of ``follow_target``'s docstring, to the 0.1 m/s; with
+    the third followed in its moving frame, as the others with room, it sped up (bg76 of
+    ``plan_target``)."""
     n = 201
     path = ReferencePath(np.column_stack([np.linspace(0.0, 200.0, n), np.zeros(n)]),
                          np.full(n, 8.33), ("e",) * n, (0,) * n)

@@ -209,6 +209,16 @@ def plan_target(plan, c):
         if gap < np.inf and speed < 0.1:
             stop_at = min(stop_at, c.s_ego + gap - lim.min_gap)
             glide_at = min(glide_at, c.s_ego + gap - lim.min_gap)
+    # so is a car on the lane changed to that has not passed yet (side_gap below zero: a
+    # follower there, ``ApiBackend._target_lane_constraint``): the car stops where braking
+    # with max_decel stops it (within its lane while it can: ``EgoDriver._stops_in_lane``)
+    # and lets it pass, for the move over follows the path. Followed in its moving frame
+    # instead, one coming on at 15 m/s left room for 5 m/s, and the changer sped up from
+    # 2.7 m/s and moved over into it (penetration study, share 1.0, density 120, seed 2:
+    # bg76 into bg612 on R4w0, 389.5 s)
+    if c.side_gap < 0.0:
+        stop_now = s + v * v / (2.0 * lim.speed.max_decel)
+        stop_at, glide_at = min(stop_at, stop_now), min(glide_at, stop_now)
     planned_decel, preview = 0.8 * lim.speed.max_decel, preview_time(lim.speed)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            planned_decel, preview, wait_area)
@@ -220,7 +230,7 @@ def plan_target(plan, c):
     gain = lim.speed.speed_gain
     for gap, speed, held in ((c.leader_gap, c.leader_speed, 0.0),
                              (c.side_gap, c.side_speed, lim.time_headway * c.side_speed)):
-        if gap < np.inf:
+        if 0.0 <= gap < np.inf or (gap < 0.0 and held == 0.0):
             v_f, a_f, v_now = follow_target(c.s_ego + gap - lim.min_gap - held - s, speed, v,
                                             planned_decel, lim.time_headway, preview)
             if a_f + gain * (v_f - v) < a_env + gain * (v_env - v):
