@@ -104,11 +104,12 @@ def follow_target(room, leader_speed, v, decel, headway, preview):
     against SUMO's drivers' 1.7 s, each car setting off 1.7 s after the one ahead against
     their 0.3-0.6 s, and kept 2.2 s gaps where they planned 1.2 s (one lane, a 30 s green,
     1800 vehicles/h). Where not even a stop keeps the room (v_env 0: the car is already
-    nearer than it could stop behind the leader, or a follower on the lane a change goes to
-    is alongside, room far below zero), there is no rate: read as one, (v_l - v) / T made
-    a slow changer speed up beside a faster follower and move over into its side
-    (penetration study, share 1.0, density 120, seed 4: bg121 from 0 to 1.1 m/s on R4w2
-    while bg263 set off beside it, 300.1 s; bg104 into bg440 on C6n3, 282.6 s)."""
+    nearer than it could stop behind the leader), there is no rate: read as one,
+    (v_l - v) / T sped the car up towards a leader it could not stop behind, and so a slow
+    changer beside a faster follower on the lane it changed to, which it then moved over
+    into (penetration study, share 1.0, density 120, seed 4: bg121 from 0 to 1.1 m/s on
+    R4w2 while bg263 set off beside it, 300.1 s; bg104 into bg440 on C6n3, 282.6 s; such
+    followers are now a stop, ``plan_target``)."""
     ahead = room - max(v - leader_speed, 0.0) * preview
     v_env = speed_behind(ahead, leader_speed, decel, headway)
     a_env = decel * (leader_speed - v) / (v_env + decel * headway) if v_env > 0.0 else 0.0
@@ -216,9 +217,10 @@ def plan_target(plan, c):
     # instead, one coming on at 15 m/s left room for 5 m/s, and the changer sped up from
     # 2.7 m/s and moved over into it (penetration study, share 1.0, density 120, seed 2:
     # bg76 into bg612 on R4w0, 389.5 s)
-    if c.side_gap < 0.0:
+    side_gap = c.side_gap
+    if side_gap < 0.0:
         stop_now = s + v * v / (2.0 * lim.speed.max_decel)
-        stop_at, glide_at = min(stop_at, stop_now), min(glide_at, stop_now)
+        stop_at, glide_at, side_gap = min(stop_at, stop_now), min(glide_at, stop_now), np.inf
     planned_decel, preview = 0.8 * lim.speed.max_decel, preview_time(lim.speed)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            planned_decel, preview, wait_area)
@@ -229,8 +231,8 @@ def plan_target(plan, c):
     # cars swapping lanes then each stood for the other (swap_lanes, 20 s lost)
     gain = lim.speed.speed_gain
     for gap, speed, held in ((c.leader_gap, c.leader_speed, 0.0),
-                             (c.side_gap, c.side_speed, lim.time_headway * c.side_speed)):
-        if 0.0 <= gap < np.inf or (gap < 0.0 and held == 0.0):
+                             (side_gap, c.side_speed, lim.time_headway * c.side_speed)):
+        if gap < np.inf:
             v_f, a_f, v_now = follow_target(c.s_ego + gap - lim.min_gap - held - s, speed, v,
                                             planned_decel, lim.time_headway, preview)
             if a_f + gain * (v_f - v) < a_env + gain * (v_env - v):
