@@ -218,6 +218,29 @@ def test_a_junction_stop_holds_a_car_creeping_just_past_it_a_lane_wait_does_not(
     assert planner.target[2] == pytest.approx(planner.end)
 
 
+@pytest.mark.parametrize("speed, out", [(12.67, 27.9), (0.41, 0.8)])
+def test_at_amber_a_car_that_can_stop_before_the_line_stops_there(speed, out):
+    """Amber 3 s, then red, for a reference at ``speed`` ``out`` m from the line: one
+    12.67 m/s 27.9 m out (26.8 m from a comfortable stop, the line 1.5 m nearer than that
+    with the stop_line_margin) and one creeping on at 0.41 m/s 0.8 m out, within the margin
+    (bg148 and bg474 of ``plan_target``): both stand before the line."""
+    n = 201
+    path = ReferencePath(np.column_stack([np.linspace(0.0, 200.0, n), np.zeros(n)]),
+                         np.full(n, 13.89), ("e",) * n, (0,) * n)
+    limits = planner_limits(PlannerConfig())
+    planner = LocalPlanner(path, limits, None, 0.01, s0=20.0)
+    planner.car[:] = (20.0, speed, 0.0)
+    line = 20.0 + out
+    for k in range(100):  # 10 s, replanned every 0.1 s
+        s = float(planner.car[0])
+        planner.update(s, float(planner.car[1]), Traffic(
+            light_distance=line - s, light_state="y" if k < 30 else "r", light_id="J"))
+        for _ in range(10):
+            planner.step()
+    assert planner.car[1] == 0.0
+    assert planner.car[0] <= line
+
+
 def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():
     """SUMO inserts a car as fast as its driver can still stop for a red light ahead at
     4.5 m/s^2 without a jerk limit (departSpeed="max"); the planner, braking at up to
