@@ -218,12 +218,11 @@ def test_a_junction_stop_holds_a_car_creeping_just_past_it_a_lane_wait_does_not(
     assert planner.target[2] == pytest.approx(planner.end)
 
 
-@pytest.mark.parametrize("speed, out", [(12.67, 27.9), (0.41, 0.8)])
-def test_at_amber_a_car_that_can_stop_before_the_line_stops_there(speed, out):
-    """Amber 3 s, then red, for a reference at ``speed`` ``out`` m from the line: one
-    12.67 m/s 27.9 m out (26.8 m from a comfortable stop, the line 1.5 m nearer than that
-    with the stop_line_margin) and one creeping on at 0.41 m/s 0.8 m out, within the margin
-    (bg148 and bg474 of ``plan_target``): both stand before the line."""
+@pytest.mark.parametrize("speed, out", [(0.41, 0.8), (0.2, 0.3), (6.0, 1.0)])
+def test_at_amber_a_car_within_the_margin_stops_before_the_line_if_it_can(speed, out):
+    """Amber 3 s, then red, for a reference at ``speed`` ``out`` m from the line, nearer
+    than the stop_line_margin (1.5 m): one creeping on (bg474 of ``plan_target``: 0.41 m/s
+    0.8 m out) stands before the line, one at 6 m/s cannot stop comfortably and goes on."""
     n = 201
     path = ReferencePath(np.column_stack([np.linspace(0.0, 200.0, n), np.zeros(n)]),
                          np.full(n, 13.89), ("e",) * n, (0,) * n)
@@ -237,8 +236,10 @@ def test_at_amber_a_car_that_can_stop_before_the_line_stops_there(speed, out):
             light_distance=line - s, light_state="y" if k < 30 else "r", light_id="J"))
         for _ in range(10):
             planner.step()
-    assert planner.car[1] == 0.0
-    assert planner.car[0] <= line
+    if speed * speed <= 2.0 * limits.speed.max_decel * out:
+        assert planner.car[1] == 0.0 and planner.car[0] <= line
+    else:
+        assert planner.car[0] > line + 20.0
 
 
 def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():

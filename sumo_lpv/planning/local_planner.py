@@ -182,26 +182,25 @@ def plan_target(plan, c):
         car[0], car[1], car[2] = c.s_ego, c.v_ego, 0.0
     s, v = car[0], car[1]
     stop_at = plan.end
-    # traffic light: stop on red; on amber only when a comfortable stop is possible. Both
-    # are judged to the line itself, and the car stands stop_line_margin before it or, where
-    # braking cannot reach that, as soon as the braking allows: judged to the margin, a car
-    # 26.8 m from a comfortable stop went on at amber 27.9 m out, slowed for its turn after
-    # the line and reached it on red; one creeping to a wait beyond the line, within the
-    # margin, crept on over it through the amber (penetration study, share 1.0, density
-    # 120, seed 2: bg148 at 304.1 s, bg474 at 310.1 s)
+    # traffic light: stop on red; on amber only when a comfortable stop is possible, judged
+    # to where the car stands (stop_line_margin before the line) or, once it is nearer than
+    # that, to the line itself, standing then as soon as braking allows: judged to the
+    # margin, a car creeping towards a wait beyond the line, within the margin, crept on
+    # over it through the amber (penetration study, share 1.0, density 120, seed 2: bg474,
+    # 0.41 m/s 0.8 m out at 310.1 s, over it on red at 313.1 s)
     stops_for_light = False
     if c.light_distance < np.inf:
-        at_line = c.s_ego + c.light_distance
-        rest = max(at_line - s, 1e-3)
+        line = c.s_ego + c.light_distance - lim.stop_line_margin
+        within = s >= line
+        rest = max((line + lim.stop_line_margin if within else line) - s, 1e-3)
         comfortable = v * v <= 2.0 * lim.speed.max_decel * rest
         possible = v * v <= 2.0 * lim.emergency_decel * rest
         if ((c.light_red and (possible or c.decided))
                 or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
-            line = at_line - lim.stop_line_margin
-            if possible:
-                brake = lim.speed.max_decel if comfortable else lim.emergency_decel
-                line = max(line, s + v * v / (2.0 * brake))
+            if within and possible:
+                line = s + v * v / (2.0 * (lim.speed.max_decel if comfortable
+                                           else lim.emergency_decel))
             stop_at = min(stop_at, line)
     # a junction conflict where a priority foe comes: wait before it if braking can (up to
     # yield_tolerance past it), approaching it slowly enough (WAIT_APPROACH_TIME); a lane
