@@ -719,8 +719,8 @@ class ApiBackend:
         Followers also on the lanes leading into ``other_id``, on the edge before and in the
         junction (``_lanes_into``), as getNeighbors looks back across edges on the lane
         beside: near an edge's start, a car coming on from the edge before would be no
-        follower. None when SUMO does not
-        list the vehicle on ``lane_id`` (not known, not free)."""
+        follower. None when SUMO does not list the vehicle on ``lane_id`` (not known, not
+        free)."""
         me = self._as_listed(vehicle_id, lane_id)
         if me is None:
             return None
