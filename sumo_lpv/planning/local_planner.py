@@ -198,10 +198,11 @@ def plan_target(plan, c):
         if ((c.light_red and (possible or c.decided))
                 or (c.light_amber and (comfortable or c.decided))):
             stops_for_light = True
+            stand = line
             if within and possible:
-                line = s + v * v / (2.0 * (lim.speed.max_decel if comfortable
-                                           else lim.emergency_decel))
-            stop_at = min(stop_at, line)
+                stand = s + v * v / (2.0 * (lim.speed.max_decel if comfortable
+                                            else lim.emergency_decel))
+            stop_at = min(stop_at, stand)
     # a junction conflict where a priority foe comes: wait before it if braking can (up to
     # yield_tolerance past it), approaching it slowly enough (WAIT_APPROACH_TIME); a lane
     # change's wait: a stop not glided to (``glide_at``: the stops it glides to)
