@@ -36,7 +36,7 @@ from sumo_lpv.planning.slip import SteadySlip
 from sumo_lpv.planning.speed_profile import SpeedLimits
 from sumo_lpv.plant_io import Robustness, plant_io, reset_io
 from sumo_lpv.sumo.backend import SumoBackend, Surroundings
-from sumo_lpv.sumo.conventions import STOP_STATES
+from sumo_lpv.sumo.conventions import AMBER_STATES, STOP_STATES
 from sumo_lpv.sumo.network import LaneBeside, lanes_beside
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleParams, VehicleState
 
@@ -184,11 +184,13 @@ def traffic_of(sur: Surroundings, light: SignalAhead | None,
                manoeuvres: bool = True) -> Traffic:
     """The planner's constraints from what SUMO reported and the signal ahead; without
     ``manoeuvres``, only the leader and the light (no lane-change constraint)."""
-    side = (sur.side_gap, sur.side_speed) if manoeuvres else ()
+    side_gap, side_speed = (sur.side_gap, sur.side_speed) if manoeuvres else (math.inf, 0.0)
     if light is None:
-        return Traffic(sur.leader_gap, sur.leader_speed, float("inf"), "", "", *side)
+        return Traffic(sur.leader_gap, sur.leader_speed, side_gap=side_gap,
+                       side_speed=side_speed)
     return Traffic(sur.leader_gap, sur.leader_speed, light.distance, light.state,
-                   light.line.signal, *side)
+                   light.line.signal, side_gap, side_speed,
+                   light_amber_left=light.amber_left)
 
 
 class EgoDriver(Ego):
@@ -593,6 +595,9 @@ class SignalAhead(NamedTuple):
     line: StopLine
     distance: float  # m, front bumper to the stop line, along the path
     state: str  # SUMO link state of the signal: r, y, g, G, ...
+    # s until its amber ends (inf: not amber): the end of the light's current phase (a link
+    # amber in the next phase too is taken to turn red then: a stop where it might go on)
+    amber_left: float = float("inf")
 
 
 def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float,
@@ -600,12 +605,15 @@ def signal_ahead(backend: SumoBackend, path: ReferencePath, s_front: float,
     """Of the stop lines within ``horizon`` m beyond the front bumper (at arc length
     ``s_front`` [m]), the first whose signal may ask for a stop (red, amber), else the
     first: every stop line ahead counts, so a red light a few metres after a green one
-    is not hidden behind it."""
+    is not hidden behind it. At amber, with the time until it ends."""
     lines = path.stop_lines_within(s_front, horizon) or (
         [line] if (line := path.stop_line_after(s_front)) else [])
     ahead = [SignalAhead(line, line.s - s_front, backend.link_state(line.signal, line.link))
              for line in lines]
-    return next((a for a in ahead if a.state in STOP_STATES), ahead[0] if ahead else None)
+    first = next((a for a in ahead if a.state in STOP_STATES), ahead[0] if ahead else None)
+    if first is not None and first.state in AMBER_STATES:
+        return first._replace(amber_left=backend.time_to_switch(first.line.signal))
+    return first
 
 
 def ran_red(backend: SumoBackend, before: SignalAhead | None, s_front: float) -> bool:

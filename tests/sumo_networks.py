@@ -174,6 +174,25 @@ def two_way_corner(folder: Path) -> Path:
     return _netconvert(folder, "two_way_corner", nodes, edges, "--no-turnarounds", "true")
 
 
+def signal_before_slow_street(folder: Path) -> Path:
+    """One-lane roads A->B->C->D at 13.89 m/s, 150 m and 10 m, then 140 m at 4.5 m/s (a
+    slow street 10 m past the line, as a tight turn beyond a wide junction), under a
+    traffic light at B: green 100 s, amber 3 s, red 100 s."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "signal_before_slow_street.tll.xml").write_text(
+        '<tlLogics>\n<tlLogic id="B" type="static" programID="p" offset="0">\n'
+        '  <phase duration="100" state="G"/>\n  <phase duration="3" state="y"/>\n'
+        '  <phase duration="100" state="r"/>\n</tlLogic>\n</tlLogics>\n')
+    nodes = "\n".join(f'<node id="{n}" x="{x}" y="0" type="{kind}"/>' for n, x, kind in
+                      (("A", 0, "priority"), ("B", 150, "traffic_light"),
+                       ("C", 160, "priority"), ("D", 300, "priority")))
+    edges = ('<edge id="AB" from="A" to="B" numLanes="1" speed="13.89"/>\n'
+             '<edge id="BC" from="B" to="C" numLanes="1" speed="13.89"/>\n'
+             '<edge id="CD" from="C" to="D" numLanes="1" speed="4.5"/>')
+    return _netconvert(folder, "signal_before_slow_street", nodes, edges, "--no-turnarounds",
+                       "true", "--tllogic-files", "signal_before_slow_street.tll.xml")
+
+
 def two_signals(folder: Path, gap: float = 7.0, red_s: int = 40) -> Path:
     """A->B->C->D on one lane; signals at B (always green) and, ``gap`` m later, at C (red
     for ``red_s`` s first, then green)."""

@@ -27,6 +27,7 @@ from sumo_lpv.planning.local_planner import (
 )
 from sumo_lpv.planning.reference_path import ReferencePath
 from sumo_lpv.planning.slip import SteadySlip
+from sumo_lpv.planning.speed_profile import time_to_reach
 from sumo_lpv.planning.synthetic import paper_circuit
 from sumo_lpv.vehicle import BicyclePlant, BodyGeometry, VehicleState
 
@@ -240,6 +241,49 @@ def test_at_amber_a_car_within_the_margin_stops_before_the_line_if_it_can(speed,
         assert planner.car[1] == 0.0 and planner.car[0] <= line
     else:
         assert planner.car[0] > line + 20.0
+
+
+def test_time_to_reach_drives_the_cap_and_slows_for_it():
+    """Constant cap: distance / speed; from rest: the ramp sqrt(2 d / a); a slow stretch
+    ahead makes it longer by at least the time the slow stretch itself takes."""
+    grid = np.linspace(0.0, 200.0, 401)
+    fast = np.full(401, 10.0)
+    assert time_to_reach(grid, fast, 20.0, 10.0, 70.0, 1.0, 2.4) == pytest.approx(5.0)
+    assert time_to_reach(grid, fast, 20.0, 0.0, 38.0, 1.0, 2.4) == pytest.approx(6.0,
+                                                                                 rel=1e-3)
+    assert time_to_reach(grid, fast, 20.0, 10.0, 20.0, 1.0, 2.4) == 0.0
+    slow = np.where(grid > 60.0, 4.0, 10.0)
+    assert time_to_reach(grid, slow, 20.0, 10.0, 70.0, 1.0, 2.4) > 4.0 + 10.0 / 4.0
+
+
+@pytest.mark.parametrize("street", [13.89, 5.7])
+def test_at_amber_a_car_goes_on_only_if_it_reaches_the_line_before_red(street):
+    """Amber 3 s, then red, for a reference at 12.7 m/s 27.9 m from the line (a stop at
+    max_decel no longer fits, at emergency_decel it does) and a street of ``street`` m/s
+    past the line: on a fast street it goes on and crosses during the amber; where it
+    would slow down for a slow one and cross on red, it stands before the line (bg148 of
+    ``plan_target``: it crossed 3.4 s after the amber began)."""
+    n = 401
+    x = np.linspace(0.0, 200.0, n)
+    line = 20.0 + 27.9
+    limit = np.where((x > line) & (x < line + 20.0), street, 13.89)
+    path = ReferencePath(np.column_stack([x, np.zeros(n)]), limit, ("e",) * n, (0,) * n)
+    planner = LocalPlanner(path, planner_limits(PlannerConfig()), None, 0.01, s0=20.0)
+    planner.car[:] = (20.0, 12.7, 0.0)
+    crossed = np.inf
+    for k in range(100):  # 10 s, replanned every 0.1 s
+        s, amber = float(planner.car[0]), k < 30
+        planner.update(s, float(planner.car[1]), Traffic(
+            light_distance=line - s, light_state="y" if amber else "r", light_id="J",
+            light_amber_left=3.0 - 0.1 * k if amber else float("inf")))
+        for i in range(10):
+            planner.step()
+            if crossed == np.inf and planner.car[0] > line:
+                crossed = 0.1 * k + 0.01 * (i + 1)
+    if street > 12.7:
+        assert crossed < 3.0
+    else:
+        assert crossed == np.inf and planner.car[1] == 0.0
 
 
 def test_a_car_inserted_as_fast_as_sumo_allows_stops_for_the_red_light():

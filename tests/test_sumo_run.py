@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
 import re
@@ -43,6 +44,23 @@ def run(net: Path, tmp: Path, **overrides):
     scenario = load_scenario(net, overrides)
     result = execute(scenario, tmp)
     return result.summary, read_rows(tmp)
+
+
+@contextlib.contextmanager
+def attached(api, net: Path, edges: list[str], vehicle_id: str = "veh0"):
+    """SUMO (``api``: libsumo or traci) on ``net``, one car on ``edges`` inserted in its
+    first step and driven by ``sumo_lpv.attach``, which is yielded; SUMO closed after."""
+    import sumo_lpv
+    from sumo_lpv.sumo.binaries import binary
+
+    api.start([str(binary("sumo")), "-n", str(net), "--step-length", "0.1", "--no-step-log"])
+    try:
+        api.route.add("mine", edges)
+        api.vehicle.add(vehicle_id, "mine", depart="now")
+        api.simulationStep()
+        yield sumo_lpv.attach(api, vehicle_id)
+    finally:
+        api.close()
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.3, math.pi / 2, -2.0, math.pi - 1e-9])
@@ -218,17 +236,8 @@ def test_a_red_light_run_is_counted_once(networks):
     (a look one step old counted it twice)."""
     import libsumo
 
-    import sumo_lpv
-    from sumo_lpv.sumo.binaries import binary
-
-    libsumo.start([str(binary("sumo")), "-n", str(networks["signalled"]), "--step-length",
-                   "0.1", "--no-step-log"])
-    try:
+    with attached(libsumo, networks["signalled"], ["AB", "BC"]) as ego:
         libsumo.trafficlight.setRedYellowGreenState("B", "G")
-        libsumo.route.add("mine", ["AB", "BC"])
-        libsumo.vehicle.add("veh0", "mine", depart="now")
-        libsumo.simulationStep()
-        ego = sumo_lpv.attach(libsumo, "veh0")
         (line,) = ego.driver.path.stop_lines
         violations, turned = [], False
         while ego.driver.s + ego.driver.front < line.s + 20.0:
@@ -243,8 +252,39 @@ def test_a_red_light_run_is_counted_once(networks):
                 turned = True
         assert len(violations) == 1
         assert violations[0][0] <= line.s < violations[0][1]
-    finally:
-        libsumo.close()
+
+
+def test_at_amber_a_car_that_would_reach_the_line_only_on_red_stops(tmp_path):
+    """The light at B turns amber (3 s) as soon as the ego at full speed can no longer stop
+    comfortably (max_decel) before its line; the street 10 m past the line is slow, so
+    going on it would slow down and cross the line after the red: it stops before the
+    line instead, and the time SUMO gives for the amber's end is what told it (reading no
+    time, it crossed on red, 3.2 s after the amber began)."""
+    import libsumo
+    import sumo_networks
+
+    net = sumo_networks.signal_before_slow_street(tmp_path / "net")
+    # an ID no other test gives: libsumo 1.28 never put a car on a lane that had the ID of
+    # one an earlier session in the same process had closed with, placed by moveToXY
+    with attached(libsumo, net, ["AB", "BC", "CD"], "amber") as ego:
+        (line,) = ego.driver.path.stop_lines
+        comfortable = ego.driver.planner_config.max_decel
+        margin = ego.driver.planner_config.stop_line_margin
+        amber_at, violations, speeds = None, 0, []
+        while libsumo.simulation.getTime() < 40.0:
+            libsumo.simulationStep()
+            violations += ego.step().passed_red
+            out, speed = line.s - ego.driver.s - ego.driver.front, ego.driver.speed
+            if amber_at is None and speed * speed > 2.0 * comfortable * (out - margin):
+                assert speed > 13.0  # at full speed, before it slows for the street
+                libsumo.trafficlight.setPhase("B", 1)
+                amber_at = libsumo.simulation.getTime()
+                assert ego.driver.backend.time_to_switch("B") == pytest.approx(3.0)
+            if amber_at is not None:
+                speeds.append(speed)
+        assert amber_at is not None and violations == 0
+        assert 0.0 < out < margin + 0.5 and speeds[-1] == 0.0  # stands at the line
+        assert libsumo.trafficlight.getRedYellowGreenState("B") == "r"
 
 
 def test_grid_with_traffic_completes_without_collision_and_repeats(networks, tmp_path):
@@ -343,17 +383,8 @@ def test_attach_drives_a_vehicle_of_our_own_loop(module, networks):
     """libsumo: ego.step() after each simulationStep(); traci: as a StepListener."""
     import importlib
 
-    import sumo_lpv
-    from sumo_lpv.sumo.binaries import binary
-
     api = importlib.import_module(module)
-    api.start([str(binary("sumo")), "-n", str(networks["curve"]), "--step-length", "0.1",
-               "--no-step-log"])
-    try:
-        api.route.add("mine", ["AB", "BC", "CD"])
-        api.vehicle.add("veh0", "mine", depart="now")
-        api.simulationStep()
-        ego = sumo_lpv.attach(api, "veh0")
+    with attached(api, networks["curve"], ["AB", "BC", "CD"]) as ego:
         if module == "traci":
             api.addStepListener(ego.listener())
         while not ego.finished and api.simulation.getTime() < 120:
@@ -367,8 +398,6 @@ def test_attach_drives_a_vehicle_of_our_own_loop(module, networks):
         assert (x, y) == pytest.approx((state.x, state.y), abs=1e-6)
         assert yaw == pytest.approx(state.yaw, abs=1e-9)
         assert y > 80.0  # at the end of CD, 60 m north of the arc
-    finally:
-        api.close()
 
 
 def test_traci_backend_runs_the_same_ego(networks, tmp_path):

@@ -30,6 +30,7 @@ from sumo_lpv.planning.speed_profile import (
     preview_time,
     read_envelope,
     speed_limit,
+    time_to_reach,
 )
 
 RESYNC_DISTANCE = 5.0  # m: a reference this far from the car starts again from the car
@@ -64,6 +65,7 @@ class Traffic(NamedTuple):
     # 13.9 to 4.7 m/s into an edge whose target lane was free, and changed at once
     # (netgenerate's grid, two lanes, route seed 5, D5 -> C5 -> B5)
     yield_wait_only: bool = False
+    light_amber_left: float = float("inf")  # s until that light's amber ends (inf: unknown)
 
 
 class PlannerLimits(NamedTuple):
@@ -155,7 +157,8 @@ class PlanState(NamedTuple):
 
 class Conditions(NamedTuple):
     """``Traffic`` as the compiled planner reads it (numbers only), for the ego at ``s_ego``
-    [m] with speed ``v_ego`` [m/s]; ``decided``: the reference already stops for this light."""
+    [m] with speed ``v_ego`` [m/s]; ``decided``: the reference already stops for this light;
+    ``amber_left`` [s]: until its amber ends (inf: not amber, or not known)."""
 
     s_ego: float
     v_ego: float
@@ -166,6 +169,7 @@ class Conditions(NamedTuple):
     light_distance: float
     light_red: bool
     light_amber: bool
+    amber_left: float
     decided: bool
     yield_distance: float
     yield_tolerance: float
@@ -182,12 +186,17 @@ def plan_target(plan, c):
         car[0], car[1], car[2] = c.s_ego, c.v_ego, 0.0
     s, v = car[0], car[1]
     stop_at = plan.end
-    # traffic light: stop on red; on amber only when a comfortable stop is possible, judged
-    # to where the car stands (stop_line_margin before the line) or, once it is nearer than
+    planned_decel, preview = 0.8 * lim.speed.max_decel, preview_time(lim.speed)
+    # traffic light: stop on red; on amber when a comfortable stop is possible, judged to
+    # where the car stands (stop_line_margin before the line) or, once it is nearer than
     # that, to the line itself, standing then as soon as braking allows: judged to the
     # margin, a car creeping towards a wait beyond the line, within the margin, crept on
     # over it through the amber (penetration study, share 1.0, density 120, seed 2: bg474,
-    # 0.41 m/s 0.8 m out at 310.1 s, over it on red at 313.1 s)
+    # 0.41 m/s 0.8 m out at 310.1 s, over it on red at 313.1 s). Where only a harder stop
+    # is possible, the car goes on unless, driving its path's cap, it would reach the line
+    # only after the amber's end (``time_to_reach``): a car going on at 12.7 m/s from
+    # 27.9 m out slowed for the turn after the line to 5.7 m/s and crossed it on red (the
+    # same study, seed 2: bg148)
     stops_for_light = False
     if c.light_distance < np.inf:
         line = c.s_ego + c.light_distance - lim.stop_line_margin
@@ -195,8 +204,12 @@ def plan_target(plan, c):
         rest = max((line + lim.stop_line_margin if within else line) - s, 1e-3)
         comfortable = v * v <= 2.0 * lim.speed.max_decel * rest
         possible = v * v <= 2.0 * lim.emergency_decel * rest
+        late = (c.light_amber and possible and not comfortable and c.amber_left < np.inf
+                and time_to_reach(plan.s_grid, plan.cap, s, v, c.s_ego + c.light_distance,
+                                  lim.speed.max_accel, planned_decel)
+                > c.amber_left)
         if ((c.light_red and (possible or c.decided))
-                or (c.light_amber and (comfortable or c.decided))):
+                or (c.light_amber and (comfortable or c.decided or late))):
             stops_for_light = True
             stand = line
             if within and possible:
@@ -231,7 +244,6 @@ def plan_target(plan, c):
     if side_gap < 0.0:
         stop_now = s + v * v / (2.0 * lim.speed.max_decel)
         stop_at, glide_at, side_gap = min(stop_at, stop_now), min(glide_at, stop_now), np.inf
-    planned_decel, preview = 0.8 * lim.speed.max_decel, preview_time(lim.speed)
     v_env, a_env, v_here = envelope_target(plan.s_grid, plan.cap, s, v, lim.horizon, stop_at,
                                            planned_decel, preview, wait_area)
     # leaders (ahead, and on the lane changed to, so the change merges behind them): the
@@ -267,8 +279,8 @@ def reference_car_step(car, target, s_grid, table, slip, limits, dt):
     return now
 
 
-_NO_CONDITIONS = Conditions(0.0, 0.0, np.inf, 0.0, np.inf, 0.0, np.inf, False, False, False,
-                            np.inf, 0.0, False)
+_NO_CONDITIONS = Conditions(0.0, 0.0, np.inf, 0.0, np.inf, 0.0, np.inf, False, False, np.inf,
+                            False, np.inf, 0.0, False)
 
 
 class LocalPlanner:
@@ -303,7 +315,8 @@ class LocalPlanner:
         stops = self._plan(Conditions(
             float(s_ego), float(v_ego), traffic.leader_gap, traffic.leader_speed,
             traffic.side_gap, traffic.side_speed, traffic.light_distance, state in ("r", "R"),
-            state in ("y", "Y"), traffic.light_id == self._stop_for_light,
+            state in ("y", "Y"), traffic.light_amber_left,
+            traffic.light_id == self._stop_for_light,
             traffic.yield_distance, traffic.yield_tolerance, traffic.yield_wait_only))
         self._stop_for_light = traffic.light_id if stops else ""
 

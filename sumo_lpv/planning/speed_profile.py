@@ -59,6 +59,39 @@ def limit_forward(s: np.ndarray, v2: np.ndarray, accel: float) -> np.ndarray:
     return np.minimum.accumulate(shifted) + 2.0 * accel * s
 
 
+@njit(cache=True)
+def time_to_reach(grid: np.ndarray, cap: np.ndarray, s: float, v: float, x: float,
+                  accel: float, decel: float) -> float:
+    """Time [s] a car at ``s`` [m] with speed ``v`` [m/s] takes to reach ``x`` [m] along a
+    path whose speed cap [m/s] is ``cap`` at ``grid``: at each point the lower of the
+    speed it can reach accelerating with ``accel`` [m/s^2] and the cap as it must slow
+    down for it with ``decel`` (``limit_backward``; from the lower of ``v`` and that
+    envelope at ``s``: a car above it brakes down to it), the speed taken to change
+    linearly in time between points. Neither jerk nor traffic is counted: about the
+    least time in which the car, driving the cap, gets there."""
+    if x <= s:
+        return 0.0
+    lo = max(np.searchsorted(grid, s) - 1, 0)
+    hi = min(np.searchsorted(grid, x) + 1, len(grid))
+    part = grid[lo:hi]
+    v2 = limit_backward(part, cap[lo:hi] ** 2, decel)
+    time, at, speed = 0.0, s, min(v, envelope_at(part, v2, s)[0])
+    for i in range(len(part) + 1):
+        point = part[i] if i < len(part) else x
+        if point <= at:
+            continue
+        point = min(point, x)
+        reach = math.sqrt(v * v + 2.0 * accel * (point - s))
+        ahead = min(reach, envelope_at(part, v2, point)[0])
+        if speed + ahead <= 1e-9:
+            return np.inf
+        time += 2.0 * (point - at) / (speed + ahead)
+        at, speed = point, ahead
+        if at >= x:
+            break
+    return time
+
+
 STOP_ENGAGE = 0.25
 """Share of the braking limit at which a reference starts gliding to a stop point."""
 

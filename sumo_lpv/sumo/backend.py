@@ -272,6 +272,9 @@ class SumoBackend(Protocol):
     def link_state(self, tls_id: str, link_index: int) -> str:
         """The current signal of one link of a traffic light (r, y, g, G, ...)."""
 
+    def time_to_switch(self, tls_id: str) -> float:
+        """s until a traffic light's current phase ends."""
+
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""
 
@@ -333,6 +336,7 @@ class ApiBackend:
         # (moveToXY and setSpeed act in the next one)
         self._on_lanes: dict[str, list[LaneVehicle]] = {}
         self._signals: dict[str, str] = {}  # the state of each traffic light asked about
+        self._switches: dict[str, float] = {}  # s to the next phase of each light asked about
         self._index_lanes = False  # see ``index_lanes``
         self._occupied: set[str] | None = None  # lanes holding a vehicle (None: unread)
         self._shapes: dict[str, tuple[tuple[float, float], ...]] = {}  # of hinted lanes
@@ -361,6 +365,7 @@ class ApiBackend:
     def refresh(self) -> None:
         self._on_lanes.clear()
         self._signals.clear()
+        self._switches.clear()
         self._occupied = None
         self._changers_on = None
 
@@ -1017,6 +1022,14 @@ class ApiBackend:
             state = self._signals[tls_id] = \
                 self.api.trafficlight.getRedYellowGreenState(tls_id)
         return state[link_index]
+
+    def time_to_switch(self, tls_id: str) -> float:
+        """s until a traffic light's current phase ends, read once per step."""
+        left = self._switches.get(tls_id)
+        if left is None:
+            left = self._switches[tls_id] = (self.api.trafficlight.getNextSwitch(tls_id)
+                                             - self.api.simulation.getTime())
+        return left
 
     def collisions(self) -> list[tuple[str, str, str, str]]:
         """(collider, victim, kind, lane) of this step's collisions."""

@@ -11,6 +11,8 @@ import math
 
 # SUMO link states that close a link: red, amber, red-amber (a car stops for them if it can)
 STOP_STATES = "rRyYu"
+# SUMO link states of amber (a car may go on through them when it cannot stop in time)
+AMBER_STATES = "yY"
 
 
 def yaw_to_sumo_angle(yaw: float) -> float:
