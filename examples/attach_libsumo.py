@@ -25,4 +25,5 @@ while not ego.finished and libsumo.simulation.getTime() < 300:
     ego.step()
 print(f"veh0 reached the end of its route: {ego.finished} at t = "
       f"{libsumo.simulation.getTime():.1f} s, speed {ego.driver.plant.state.speed:.2f} m/s")
+libsumo.simulationStep()  # the last placement taken: see sumo_lpv.plugin
 libsumo.close()

@@ -13,6 +13,8 @@
 ``ego.step()`` reads the vehicle's surroundings, plans, runs the cascade and the plant for
 one SUMO step and places the vehicle (moveToXY) for the next one. With traci the same
 object can run as a ``traci.StepListener``: ``traci.addStepListener(ego.listener())``.
+libsumo closed with that placement pending (no step after the last ``ego.step()``) never
+put a car of the same ID on a lane in the next simulation of the process (libsumo 1.28).
 """
 
 from __future__ import annotations

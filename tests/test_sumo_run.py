@@ -49,7 +49,9 @@ def run(net: Path, tmp: Path, **overrides):
 @contextlib.contextmanager
 def attached(api, net: Path, edges: list[str], vehicle_id: str = "veh0"):
     """SUMO (``api``: libsumo or traci) on ``net``, one car on ``edges`` inserted in its
-    first step and driven by ``sumo_lpv.attach``, which is yielded; SUMO closed after."""
+    first step and driven by ``sumo_lpv.attach``, which is yielded; SUMO closed after one
+    more step (the README's advice: closed with a placement pending, libsumo never put a
+    car of that ID on a lane in the next test's simulation)."""
     import sumo_lpv
     from sumo_lpv.sumo.binaries import binary
 
@@ -59,6 +61,7 @@ def attached(api, net: Path, edges: list[str], vehicle_id: str = "veh0"):
         api.vehicle.add(vehicle_id, "mine", depart="now")
         api.simulationStep()
         yield sumo_lpv.attach(api, vehicle_id)
+        api.simulationStep()
     finally:
         api.close()
 
@@ -264,9 +267,7 @@ def test_at_amber_a_car_that_would_reach_the_line_only_on_red_stops(tmp_path):
     import sumo_networks
 
     net = sumo_networks.signal_before_slow_street(tmp_path / "net")
-    # an ID no other test gives: libsumo 1.28 never put a car on a lane that had the ID of
-    # one an earlier session in the same process had closed with, placed by moveToXY
-    with attached(libsumo, net, ["AB", "BC", "CD"], "amber") as ego:
+    with attached(libsumo, net, ["AB", "BC", "CD"]) as ego:
         (line,) = ego.driver.path.stop_lines
         comfortable = ego.driver.planner_config.max_decel
         margin = ego.driver.planner_config.stop_line_margin
