@@ -14,7 +14,9 @@ from sumo_lpv.config import load_scenario
 from sumo_lpv.planning.junction import (
     COMMIT_TOLERANCE,
     GAP_MARGIN,
+    INTERNAL_STOP_MARGIN,
     KEEP_CLEAR,
+    SPOT_MARGIN,
     STOP_TOLERANCE,
     WAIT_INSIDE,
     YIELD,
@@ -244,13 +246,26 @@ def test_at_an_internal_stop_an_area_begun_before_it_still_counts_until_left():
                         areas=(Area(20.0, 26.0, (standing_inside,)),), stops=(21.5,),
                         priority=(False,))
     spot = waiting_spots(approach)[1]
-    assert spot == 21.0
+    assert spot == pytest.approx(21.5 - INTERNAL_STOP_MARGIN) and spot > 20.0
     at_stop = STANDING._replace(front=spot)
     assert decide(at_stop, approach, GO_PROFILE) == (spot, WAIT_INSIDE)
     left = approach._replace(areas=(approach.areas[0]._replace(foes=()),))
     assert decide(at_stop, left, GO_PROFILE).stop_at == math.inf
     past = STANDING._replace(front=26.0 + STANDING.length + 0.1)
     assert decide(past, approach, GO_PROFILE).stop_at == math.inf
+
+
+def test_waiting_at_an_internal_stop_even_at_its_tolerance_the_car_is_before_it():
+    """bg119 of ``INTERNAL_STOP_MARGIN`` (d9, internal stop 66.7 m along its path): at rest
+    COMMIT_TOLERANCE past its waiting place it still waits there, its front SPOT_MARGIN
+    before the internal stop, so SUMO has it on the link's first part (it stood 0.1 m
+    before the stop, where SUMO had it past, and a SUMO car stopped for it)."""
+    approach = Approach(entry=59.0, exit=112.4, stops=(66.7,), priority=(False,),
+                        areas=(Area(81.4, 93.2, (foe(30.0, LANE_SPEED),)),))
+    spot = waiting_spots(approach)[1]
+    at_tolerance = STANDING._replace(front=spot + COMMIT_TOLERANCE)
+    assert decide(at_tolerance, approach, GO_PROFILE) == (spot, WAIT_INSIDE)
+    assert 66.7 - at_tolerance.front == pytest.approx(SPOT_MARGIN)
 
 
 def test_past_the_commit_point_the_ego_does_not_stop_inside_an_area():

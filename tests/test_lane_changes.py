@@ -1271,3 +1271,28 @@ def test_a_leader_beside_coming_on_along_a_shared_lane_stands_where_it_will_be(
                           TraCIException=RuntimeError, FatalTraCIError=RuntimeError)
     nearest = ApiBackend(api)._nearest_beside("ego", 1, "E_2")
     assert nearest[:2] == pytest.approx((gap, speed))
+
+
+def test_a_car_gone_while_its_blinker_showed_a_change_is_forgotten():
+    """A car of ours removed by SUMO (arrived, or a collision's removal) while it indicated
+    a change under way: the changers' lanes no longer ask SUMO for it."""
+    from types import SimpleNamespace
+
+    asked = []
+
+    def lane_of(vehicle_id):
+        asked.append(vehicle_id)
+        if vehicle_id == "gone":
+            raise RuntimeError(f"Vehicle '{vehicle_id}' is not known")
+        return "E_1"
+
+    vehicle = SimpleNamespace(getLaneID=lane_of, setSignals=lambda vid, signals: None)
+    api = SimpleNamespace(vehicle=vehicle, TraCIException=RuntimeError,
+                          FatalTraCIError=RuntimeError)
+    backend = ApiBackend(api)
+    backend.indicate("here", 1)
+    backend.indicate("gone", -1)
+    assert backend._changer_lanes() == {"E_1"}
+    backend.refresh()
+    asked.clear()
+    assert backend._changer_lanes() == {"E_1"} and asked == ["here"]

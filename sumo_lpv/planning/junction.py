@@ -90,6 +90,15 @@ FOE_BRAKING = -0.5  # m/s^2: a foe with less acceleration than this is braking
 SPOT_MARGIN = 0.5  # m between a waiting car and the conflict areas around it
 STOP_TOLERANCE = 0.3  # m a standing car may be past its waiting place (tracking)
 COMMIT_TOLERANCE = 2.0 * STOP_TOLERANCE  # m past it a car still counts as waiting there
+# m between the waiting place before an internal stop and that stop: a car standing up to
+# COMMIT_TOLERANCE past its place keeps its front bumper SPOT_MARGIN before it. SUMO, which
+# places the car by its front bumper, then still has it on the link's first part: on the
+# part after the internal junction, SUMO's drivers on the links it crosses stop for it as
+# for a car already crossing, while it waits for them (penetration study, density 40,
+# share 0.3, seed 1: bg119 stood 0.1 m before d9's internal stop from 280.5 s, on :d9_19
+# for SUMO, a SUMO car with priority stopped 2.6 m before their conflict, and neither
+# moved again; d9 gridlocked, 225 trips finished against 345-353 on the other seeds)
+INTERNAL_STOP_MARGIN = SPOT_MARGIN + COMMIT_TOLERANCE
 KEEP_CLEAR_SPEED = 2.0  # m/s: a leader slower than this beyond the junction is queued
 
 
@@ -233,13 +242,13 @@ def area_free(ego: Ego, area: Area, go: GoProfile) -> bool:
 
 
 def waiting_spots(approach: Approach) -> list[float]:
-    """Front-bumper positions (m) where the car can wait: the junction's entry, then each
-    internal stop, moved back before the first area of a link with priority beyond it
-    (dropped when that leaves it at the entry)."""
+    """Front-bumper positions (m) where the car can wait: the junction's entry, then
+    INTERNAL_STOP_MARGIN before each internal stop, moved back before the first area of a
+    link with priority beyond it (dropped when that leaves it at the entry)."""
     spots = [approach.entry]
     priority = approach.priority or (True,) * len(approach.areas)
     for stop in approach.stops:
-        spot = stop - SPOT_MARGIN
+        spot = stop - INTERNAL_STOP_MARGIN
         ranked = sorted(zip(approach.areas, priority, strict=True), reverse=True)
         for area, first in ranked:  # from the farthest back
             if first and area.exit > spot > area.enter - SPOT_MARGIN:

@@ -598,13 +598,18 @@ class ApiBackend:
 
     def _changer_lanes(self) -> frozenset[str]:
         """The lanes the cars driven so whose change is under way (``indicate``, not
-        waiting for a gap) are on now, read once per step."""
+        waiting for a gap) are on now, read once per step; a car gone since (arrived or
+        removed while it indicated) is forgotten."""
         if self._changers_on is None:
-            lanes = set()
+            lanes, gone = set(), []
             for vehicle_id, side in self._indicated.items():
                 if side and vehicle_id not in self._waiting:
-                    with contextlib.suppress(*self.errors):  # gone since
+                    try:
                         lanes.add(str(self.api.vehicle.getLaneID(vehicle_id)))
+                    except self.errors:
+                        gone.append(vehicle_id)
+            for vehicle_id in gone:
+                del self._indicated[vehicle_id]
             self._changers_on = frozenset(lanes)
         return self._changers_on
 
