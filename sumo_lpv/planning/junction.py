@@ -40,25 +40,27 @@ links merge (Berlin with a fleet of share 0.5, seeds 3, 5 and 7: fleet cars turn
 from 187123053#6 into the straight from -45875465.50 at 1906421964).
 
 Waiting places: the junction's entry (the stop line) and SUMO's internal stops on the ego's
-link (where a left turn waits for the oncoming traffic), each moved back to stand clear of
-the areas of the links that have priority over the ego; inside the areas of links that
-must yield to it the car may stand, as SUMO's own left-turners do. The area of a priority
-link beyond an internal stop begins at that stop (``from_internal_stops``): SUMO has a car
-past its internal junction in the way of the links that junction guards, whatever the
-geometry, and so do its drivers and its SSM device. Left where the lanes cross (10-19 m on
-barcelona_grid's left turns), the ego set off while an oncoming car was still coming; SSM
-logged a crossing with both cars in the conflict area (a "collision", TTC 0), or a PET of
-0.05-0.6 s, at the internal junction (density 80, seeds 2-10), where SUMO's own
-left-turners leave with a PET of 1.2-1.9 s. The ego may pass a
-waiting place only when every area up to the next waiting place is free, and every area
-begun before it that it has not left (a yielding link's, which it may stand in: a foe
-standing there is still in its way); once it cannot stop before a waiting place
-(``emergency_decel``) it is committed to the areas behind it. Only areas begun from the
-place on were asked at an internal stop before: a fleet car waiting at d11's (barcelona_grid,
-left from Dne9), its front 0.2 m into the area of the opposite left turn, which yields to
-it, set off as its light turned green into a car of that turn standing in the area at the
-tail of a queue (penetration study, share 1.0, density 120, seed 1, 311.9 s); 21 left turns
-of barcelona_grid wait 0.2-5.2 m inside such an area (R4e4 -> Dne8 at d9: 5.2 m).
+link (where a left turn waits for the oncoming traffic; INTERNAL_STOP_MARGIN before the
+stop, where SUMO still has the car before its internal junction), each moved back to stand
+clear of the areas of the links that have priority over the ego; inside the areas of links
+that must yield to it the car may stand, as SUMO's own left-turners do. The area of a
+priority link beyond an internal stop begins at that stop (``from_internal_stops``): SUMO
+has a car past its internal junction in the way of the links that junction guards, whatever
+the geometry, and so do its drivers and its SSM device. Left where the lanes cross (10-19 m
+on barcelona_grid's left turns), the ego set off while an oncoming car was still coming;
+SSM logged a crossing with both cars in the conflict area (a "collision", TTC 0), or a PET
+of 0.05-0.6 s, at the internal junction (density 80, seeds 2-10), where SUMO's own
+left-turners leave with a PET of 1.2-1.9 s. The ego may pass a waiting place only when
+every area up to the next waiting place is free, and every area begun before it that it has
+not left (a yielding link's, which it may stand in: a foe standing there is still in its
+way); once it cannot stop before a waiting place (``emergency_decel``) it is committed to
+the areas behind it. Only areas begun from the place on were asked at an internal stop
+before: a fleet car waiting at d11's (barcelona_grid, left from Dne9), its front 0.2 m into
+the area of the opposite left turn, which yields to it, set off as its light turned green
+into a car of that turn standing in the area at the tail of a queue (penetration study,
+share 1.0, density 120, seed 1, 311.9 s); 21 left turns of barcelona_grid waited 0.2-5.2 m
+inside such an area (R4e4 -> Dne8 at d9: 5.2 m) with their places SPOT_MARGIN before the
+stop.
 Keep-clear: the ego does not pass the junction's entry while the leader beyond it leaves
 less than its length and minimum gap behind the junction's exit, nor while a queue
 standing on the lane beyond would, once the cars ahead of the ego on the way (inside the
